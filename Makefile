@@ -1,0 +1,35 @@
+# The two commands of the README: `make demo` and `make test`.
+# Both install the missing Debian packages (as root, as CI runs), configure into build/, build and run.
+
+BUILD   := build
+JOBS    := $(shell nproc)
+PACKAGES := cmake g++ make pkg-config libembree-dev libopenimageio-dev libopenexr-dev \
+            libtinygltf-dev libceres-dev libtbb-dev libgtest-dev libbenchmark-dev \
+            libcli11-dev nlohmann-json3-dev libfmt-dev python3-matplotlib
+
+.PHONY: demo test build deps bench clean
+
+demo: build
+	$(BUILD)/iblab render scenes/default.json --spp 64 -o out/default.exr
+	@echo "wrote out/default.exr, out/default.exr.json and the preview out/default.png"
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure --timeout 600
+
+bench: build
+	$(BUILD)/bench_render
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j $(JOBS)
+
+# Install only what is missing, after an apt-get update.
+deps:
+	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:" $$missing; \
+	  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; \
+	fi
+
+clean:
+	rm -rf $(BUILD)

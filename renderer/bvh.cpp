@@ -1,0 +1,108 @@
+// The one file that includes Embree: device with its error callback, scene build, queries.
+#include "renderer/bvh.h"
+
+#include <embree3/rtcore.h>
+#include <fmt/core.h>
+
+#include "renderer/error.h"
+
+namespace iblab {
+
+namespace {
+
+thread_local std::vector<logged_ray>* ray_log = nullptr;
+
+void embree_error(void*, RTCError code, const char* message) {
+    fmt::print(stderr, "iblab: embree error {}: {}\n", int(code), message ? message : "");
+}
+
+RTCRay to_embree(const ray& r) {
+    RTCRay e{};
+    e.org_x = r.origin.x, e.org_y = r.origin.y, e.org_z = r.origin.z;
+    e.dir_x = r.direction.x, e.dir_y = r.direction.y, e.dir_z = r.direction.z;
+    e.tnear = 0;
+    e.tfar = r.tmax;
+    e.mask = ~0u;
+    e.flags = 0;
+    return e;
+}
+
+}  // namespace
+
+struct bvh::impl {
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+
+    std::optional<hit> intersect(const ray& r) const {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        RTCRayHit rh;
+        rh.ray = to_embree(r);
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene, &context, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+        return hit{rh.ray.tfar, int(rh.hit.geomID), int(rh.hit.primID), rh.hit.u, rh.hit.v};
+    }
+
+    bool occluded(const ray& r) const {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        RTCRay e = to_embree(r);
+        rtcOccluded1(scene, &context, &e);
+        return e.tfar < 0;  // Embree sets tfar to -inf on a hit
+    }
+};
+
+bvh::bvh(const scene& s) : impl_(std::make_unique<impl>()) {
+    impl_->device = rtcNewDevice(nullptr);
+    if (!impl_->device) throw error("embree", fmt::format("cannot create a device (error {})", int(rtcGetDeviceError(nullptr))));
+    rtcSetDeviceErrorFunction(impl_->device, embree_error, nullptr);
+    impl_->scene = rtcNewScene(impl_->device);
+    rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+    for (size_t i = 0; i < s.meshes.size(); ++i) {
+        const mesh& m = s.meshes[i];
+        RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.positions.size()));
+        auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+            geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), m.triangles.size()));
+        IBLAB_CHECK(vertices && indices);
+        for (size_t v = 0; v < m.positions.size(); ++v)
+            for (int k = 0; k < 3; ++k) vertices[3 * v + size_t(k)] = m.positions[v][k];
+        for (size_t t = 0; t < m.triangles.size(); ++t)
+            for (size_t k = 0; k < 3; ++k) indices[3 * t + k] = m.triangles[t][k];
+        rtcCommitGeometry(geometry);
+        unsigned id = rtcAttachGeometry(impl_->scene, geometry);
+        IBLAB_CHECK(id == i);  // geometry ids are mesh indices
+        rtcReleaseGeometry(geometry);
+    }
+    rtcCommitScene(impl_->scene);
+    if (rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE) throw error("embree", "scene build failed");
+}
+
+bvh::~bvh() {
+    if (impl_->scene) rtcReleaseScene(impl_->scene);
+    if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+std::optional<hit> bvh::intersect(const ray& r) const {
+    if (ray_log) ray_log->push_back({r, false});
+    return impl_->intersect(r);
+}
+
+bool bvh::occluded(const ray& r) const {
+    if (ray_log) ray_log->push_back({r, true});
+    return impl_->occluded(r);
+}
+
+void bvh::log_rays_on_this_thread(std::vector<logged_ray>* log) { ray_log = log; }
+
+size_t bvh::replay(const std::vector<logged_ray>& rays) const {
+    size_t hits = 0;
+    for (const logged_ray& r : rays) hits += r.shadow ? impl_->occluded(r.r) : impl_->intersect(r.r).has_value();
+    return hits;
+}
+
+}  // namespace iblab

@@ -1,0 +1,51 @@
+// Ray queries against the scene's triangles. Embree 3 lives behind this header alone.
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "renderer/scene.h"
+
+namespace iblab {
+
+struct ray {
+    vec3 origin, direction;
+    float tmax = INFINITY;
+};
+
+struct hit {
+    float t;
+    int mesh, triangle;
+    float u, v;  // barycentrics of vertices 1 and 2
+};
+
+/// A recorded query, for replaying the renderer's exact rays through bare traversal.
+struct logged_ray {
+    ray r;
+    bool shadow;
+};
+
+class bvh {
+public:
+    explicit bvh(const scene& s);
+    ~bvh();
+    bvh(const bvh&) = delete;
+    bvh& operator=(const bvh&) = delete;
+
+    std::optional<hit> intersect(const ray& r) const;
+    bool occluded(const ray& r) const;
+
+    /// While set on a thread, every query of that thread is appended to `log` (benchmarks only).
+    static void log_rays_on_this_thread(std::vector<logged_ray>* log);
+    /// Traces rays with plain rtcIntersect1 / rtcOccluded1 and nothing else; returns the number
+    /// of hits so that the work cannot be optimized away.
+    size_t replay(const std::vector<logged_ray>& rays) const;
+
+private:
+    struct impl;
+    std::unique_ptr<impl> impl_;
+};
+
+}  // namespace iblab

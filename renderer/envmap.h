@@ -1,0 +1,61 @@
+// Environment maps in the three layouts of CONVENTIONS.md section 2: lat-long, cube, angular.
+// The ground truth treats a map as constant over each texel (nearest texel), so that importance
+// sampling and lookup describe the same function exactly.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "renderer/math.h"
+
+namespace iblab {
+
+enum class env_layout { latlong, cube, angular };
+
+struct envmap {
+    env_layout layout = env_layout::latlong;
+    int width = 0, height = 0;  // for a cube map: the size of one face
+    std::vector<vec3> texels;   // row-major; a cube map holds +X -X +Y -Y +Z -Z one after another
+    float rotation_deg = 0;     // about +Y, counter-clockwise seen from above
+    std::string file;
+    int clamped_texels = 0;  // negative texels set to zero when loading
+
+    int texel_count() const { return int(texels.size()); }
+};
+
+/// Loads a map; `format` is auto, latlong, cube or angular. A cube map is a horizontal cross
+/// (4:3) or six files `*_px *_nx *_py *_ny *_pz *_nz` (name the `_px` one). Radiance is scaled
+/// by `intensity`. Throws iblab::error for NaN/Inf texels, naming the first.
+envmap load_envmap(const std::string& path, const std::string& format = "auto", float intensity = 1,
+                   float rotation_deg = 0);
+
+/// A lat-long map of constant radiance (the furnace).
+envmap constant_envmap(vec3 radiance, int width = 8, int height = 4);
+
+std::string to_string(env_layout layout);
+
+/// Direction in the map's own frame for a world direction, and back (the map's rotation).
+vec3 map_from_world(const envmap& env, vec3 world_dir);
+vec3 world_from_map(const envmap& env, vec3 map_dir);
+
+/// The texel a map-frame direction falls in (nearest texel: the map is constant per texel).
+int texel_index(const envmap& env, vec3 map_dir);
+
+/// Radiance arriving from a world direction (travelling opposite to it).
+inline vec3 env_radiance(const envmap& env, vec3 world_dir) {
+    return env.texels[size_t(texel_index(env, map_from_world(env, world_dir)))];
+}
+
+/// Exact solid angle of a texel (steradians). Over all texels it sums to 4 pi.
+double texel_solid_angle(const envmap& env, int texel);
+
+/// Maps a point u of the unit square onto the texel's directions (map frame). Empty where the
+/// point falls outside the map's image of the sphere (the corners of an angular map).
+std::optional<vec3> texel_point_direction(const envmap& env, int texel, vec2 u);
+
+/// d(solid angle) / d(unit-square area) of that mapping at a map-frame direction in the texel:
+/// a direction drawn uniformly on the texel's square has the solid-angle pdf 1 / jacobian.
+float texel_jacobian(const envmap& env, int texel, vec3 map_dir);
+
+}  // namespace iblab

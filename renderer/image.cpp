@@ -1,0 +1,68 @@
+#include "renderer/image.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include "renderer/error.h"
+
+namespace iblab {
+
+image read_image(const std::string& path) {
+    auto input = OIIO::ImageInput::open(path);
+    if (!input) throw error(path, "cannot read image (" + OIIO::geterror() + ")");
+    const OIIO::ImageSpec& spec = input->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw error(path, "image has no pixels");
+    image result(spec.width, spec.height, spec.nchannels);
+    if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, result.data.data()))
+        throw error(path, "cannot decode image (" + input->geterror() + ")");
+    return result;
+}
+
+void write_exr(const std::string& path, const std::vector<image_layer>& layers) {
+    IBLAB_CHECK(!layers.empty());
+    int width = layers[0].pixels->width, height = layers[0].pixels->height;
+    std::vector<std::string> names;
+    for (const image_layer& layer : layers) {
+        IBLAB_CHECK(layer.pixels->width == width && layer.pixels->height == height);
+        std::string prefix = layer.name.empty() ? "" : layer.name + ".";
+        if (layer.pixels->channels == 1) {
+            names.push_back(prefix + "Y");
+        } else {
+            IBLAB_CHECK(layer.pixels->channels == 3);
+            for (const char* c : {"R", "G", "B"}) names.push_back(prefix + c);
+        }
+    }
+    // Interleave every layer's channels into one buffer.
+    int total = int(names.size());
+    std::vector<float> pixels(size_t(width) * height * total);
+    for (size_t p = 0; p < size_t(width) * height; ++p) {
+        int offset = 0;
+        for (const image_layer& layer : layers) {
+            int c = layer.pixels->channels;
+            for (int k = 0; k < c; ++k) pixels[p * total + offset + k] = layer.pixels->data[p * c + k];
+            offset += c;
+        }
+    }
+    OIIO::ImageSpec spec(width, height, total, OIIO::TypeDesc::FLOAT);
+    spec.channelnames = names;
+    spec.attribute("compression", "zip");
+    auto output = OIIO::ImageOutput::create("openexr");
+    if (!output || !output->open(path, spec))
+        throw error(path, "cannot write EXR (" + OIIO::geterror() + ")");
+    if (!output->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !output->close())
+        throw error(path, "cannot write EXR (" + output->geterror() + ")");
+}
+
+void write_png(const std::string& path, const image& rgb, const std::string& description) {
+    IBLAB_CHECK(rgb.channels == 3);
+    OIIO::ImageSpec spec(rgb.width, rgb.height, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("ImageDescription", description);
+    auto output = OIIO::ImageOutput::create("png");
+    if (!output || !output->open(path, spec))
+        throw error(path, "cannot write PNG (" + OIIO::geterror() + ")");
+    // OIIO converts float in [0, 1] to 8 bits with rounding.
+    if (!output->write_image(OIIO::TypeDesc::FLOAT, rgb.data.data()) || !output->close())
+        throw error(path, "cannot write PNG (" + output->geterror() + ")");
+}
+
+}  // namespace iblab

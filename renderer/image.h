@@ -1,0 +1,37 @@
+// Float images and their files. The only file of the renderer that touches OpenImageIO.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace iblab {
+
+/// Interleaved float pixels, row 0 at the top.
+struct image {
+    int width = 0, height = 0, channels = 0;
+    std::vector<float> data;
+
+    image() = default;
+    image(int w, int h, int c) : width(w), height(h), channels(c), data(size_t(w) * h * c, 0.0f) {}
+    float& at(int x, int y, int c) { return data[(size_t(y) * width + x) * channels + c]; }
+    float at(int x, int y, int c) const { return data[(size_t(y) * width + x) * channels + c]; }
+};
+
+/// A named group of channels in an EXR file: `name.R`, `name.G`, `name.B` (or `name.Y` for a
+/// one-channel layer). The beauty layer has an empty name and plain R, G, B.
+struct image_layer {
+    std::string name;
+    const image* pixels;
+};
+
+/// Reads any file OpenImageIO reads as linear float (no colour conversion). Throws iblab::error.
+image read_image(const std::string& path);
+
+/// Writes float32 OpenEXR with the given layers (all of the same size) to exactly `path`,
+/// whatever its extension.
+void write_exr(const std::string& path, const std::vector<image_layer>& layers);
+
+/// Writes an 8-bit PNG to exactly `path`, with `description` stored as its ImageDescription.
+void write_png(const std::string& path, const image& rgb, const std::string& description);
+
+}  // namespace iblab

@@ -1,0 +1,203 @@
+#include "renderer/integrator.h"
+
+#include "renderer/dispersion.h"
+#include "renderer/sampling.h"
+
+namespace iblab {
+
+namespace {
+
+// Light from the punctual lights and one environment sample, weighted by MIS against BSDF
+// sampling (power heuristic); the caller multiplies by the path throughput.
+vec3 direct_light(const render_context& ctx, const surface& s, vec3 wo, vec2 u, uint32_t& rays) {
+    vec3 result;
+    for (const punctual_light& light : ctx.s.lights) {
+        vec3 wi, intensity = light.intensity;
+        float distance = INFINITY;
+        if (light.type == punctual_light::kind::directional) {
+            wi = -light.direction;
+        } else {
+            vec3 d = light.position - s.p;
+            distance = length(d);
+            wi = d / distance;
+            intensity = intensity / (distance * distance);
+        }
+        vec3 f = bsdf_eval(s, wo, wi);
+        if (is_black(f)) continue;
+        ++rays;
+        ray shadow = spawn_ray(s.p, s.ng, wi, distance);
+        if (std::isfinite(distance)) shadow.tmax = length(light.position - shadow.origin);
+        if (!ctx.accel.occluded(shadow)) result += f * intensity;
+    }
+    if (auto ls = ctx.env.sample(u)) {
+        vec3 f = bsdf_eval(s, wo, ls->wi);
+        if (!is_black(f)) {
+            ++rays;
+            if (!ctx.accel.occluded(spawn_ray(s.p, s.ng, ls->wi)))
+                result += f * ls->radiance * (power_heuristic(ls->pdf, bsdf_pdf(s, wo, ls->wi)) / ls->pdf);
+        }
+    }
+    return result;
+}
+
+// Environment light arriving along a BSDF-sampled direction, MIS-weighted against light sampling.
+vec3 env_hit(const render_context& ctx, vec3 dir, bool after_delta, float bsdf_pdf_value) {
+    vec3 radiance = env_radiance(ctx.s.env, dir);
+    if (after_delta) return radiance;
+    return radiance * power_heuristic(bsdf_pdf_value, ctx.env.pdf(dir));
+}
+
+// First-hit layers: AO, E(n) and the integral of V L cos, each from one cosine-weighted and
+// (for the irradiances) one environment sample, combined by MIS.
+void first_hit_estimates(const render_context& ctx, const trace_options& options, const surface& s, vec3 wo,
+                         sampler& aov, first_hit& out, uint32_t& rays) {
+    vec3 n = dot(wo, s.ns) >= 0 ? s.ns : -s.ns;
+    vec3 ng = dot(n, s.ng) >= 0 ? s.ng : -s.ng;
+    vec3 wc = frame::from_normal(n).to_world(sample_cosine_hemisphere(aov.next2d()));
+    float cos_c = dot(wc, n);
+    bool wc_above = dot(wc, ng) > 0 && cos_c > 0;
+    bool wc_visible = false;
+    if (options.ao && wc_above) {
+        ++rays;
+        out.ao = ctx.accel.occluded(spawn_ray(s.p, ng, wc, options.ao_distance)) ? 0.0f : 1.0f;
+        wc_visible = out.ao > 0 && std::isinf(options.ao_distance);
+    }
+    if (!options.irradiance && !options.visible_irradiance) return;
+    auto ls = ctx.env.sample(aov.next2d());
+    if (cos_c > 0) {
+        vec3 e = env_radiance(ctx.s.env, wc) * (pi * power_heuristic(cosine_hemisphere_pdf(cos_c), ctx.env.pdf(wc)));
+        out.irradiance += e;
+        if (options.visible_irradiance && wc_above) {
+            if (!(options.ao && std::isinf(options.ao_distance))) {
+                ++rays;
+                wc_visible = !ctx.accel.occluded(spawn_ray(s.p, ng, wc));
+            }
+            if (wc_visible) out.visible_irradiance += e;
+        }
+    }
+    if (ls) {
+        float cos_l = dot(ls->wi, n);
+        if (cos_l > 0) {
+            vec3 e = ls->radiance * (cos_l * power_heuristic(ls->pdf, cosine_hemisphere_pdf(cos_l)) / ls->pdf);
+            out.irradiance += e;
+            if (options.visible_irradiance && dot(ls->wi, ng) > 0) {
+                ++rays;
+                if (!ctx.accel.occluded(spawn_ray(s.p, ng, ls->wi))) out.visible_irradiance += e;
+            }
+        }
+    }
+    if (!options.irradiance) out.irradiance = vec3(0);
+}
+
+}  // namespace
+
+std::string to_string(integrator_type type) { return type == integrator_type::path ? "path" : "direct"; }
+
+ray spawn_ray(vec3 p, vec3 ng, vec3 dir, float tmax) {
+    float offset = 1e-5f * (1 + max_abs_component(p));
+    return {p + ng * (dot(dir, ng) > 0 ? offset : -offset), dir, tmax};
+}
+
+surface make_surface(const scene& sc, const hit& h, vec3 wo) {
+    const mesh& m = sc.meshes[size_t(h.mesh)];
+    const auto& tri = m.triangles[size_t(h.triangle)];
+    float b0 = 1 - h.u - h.v;
+    vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
+    surface s;
+    s.p = p0 * b0 + p1 * h.u + p2 * h.v;
+    s.ng = normalize(cross(p1 - p0, p2 - p0));
+    s.ns = s.ng;
+    if (!m.normals.empty()) {
+        vec3 n = m.normals[tri[0]] * b0 + m.normals[tri[1]] * h.u + m.normals[tri[2]] * h.v;
+        float len = length(n);
+        if (len > 0) s.ns = n / len;
+        if (dot(s.ns, s.ng) < 0) s.ng = -s.ng;  // the winding disagrees with the normals
+    }
+    const material& mat = sc.materials[size_t(m.material)];
+    s.type = mat.type;
+    s.base_color = mat.base_color;
+    if (mat.base_color_texture >= 0 && !m.uvs.empty()) {
+        vec2 uv0 = m.uvs[tri[0]], uv1 = m.uvs[tri[1]], uv2 = m.uvs[tri[2]];
+        vec2 uv{uv0.x * b0 + uv1.x * h.u + uv2.x * h.v, uv0.y * b0 + uv1.y * h.u + uv2.y * h.v};
+        s.base_color *= sample_texture(sc.textures[size_t(mat.base_color_texture)], uv);
+    }
+    s.ior = mat.ior;
+    s.alpha = mat.alpha;
+    if (mat.type != material_type::dielectric && dot(wo, s.ng) < 0) {  // two-sided
+        s.ng = -s.ng;
+        s.ns = -s.ns;
+    }
+    return s;
+}
+
+sample_result trace_sample(const render_context& ctx, const trace_options& options, const ray& camera_ray,
+                           sampler& beauty, sampler& aov) {
+    sample_result result;
+    vec3 throughput(1);
+    ray r = camera_ray;
+    bool after_delta = true;  // the camera counts as a delta vertex
+    float last_pdf = 0;
+    int channel = -1;  // chosen wavelength once a dispersive surface is met
+    for (int bounce = 0;; ++bounce) {
+        ++result.rays;
+        std::optional<hit> h = ctx.accel.intersect(r);
+        if (!h) {
+            result.radiance += throughput * env_hit(ctx, r.direction, after_delta, last_pdf);
+            break;
+        }
+        vec3 wo = -r.direction;
+        surface s = make_surface(ctx.s, *h, wo);
+        const material& mat = ctx.s.materials[size_t(ctx.s.meshes[size_t(h->mesh)].material)];
+        if (bounce == 0) {
+            result.first.hit = true;
+            result.first.albedo = s.base_color;
+            result.first.normal = s.ns;
+            result.first.depth = h->t;
+            if (options.ao || options.irradiance || options.visible_irradiance)
+                first_hit_estimates(ctx, options, s, wo, aov, result.first, result.rays);
+        }
+        if (bounce >= options.max_depth) break;
+
+        if (mat.type == material_type::dielectric && mat.abbe > 0) {
+            // Continue in one of the three channel wavelengths, weighted by 3: unbiased.
+            if (channel < 0) {
+                channel = std::min(int(beauty.next1d() * 3), 2);
+                vec3 pick;
+                pick[channel] = 3;
+                throughput *= pick;
+            }
+            s.ior = ior_at_wavelength(mat.ior, mat.abbe, channel_wavelengths_nm[size_t(channel)]);
+        }
+
+        bool delta = is_delta(mat);
+        vec2 u_light = beauty.next2d();
+        if (!delta) result.radiance += throughput * direct_light(ctx, s, wo, u_light, result.rays);
+        vec2 u_bsdf = beauty.next2d();
+        float u_lobe = beauty.next1d();
+        std::optional<bsdf_sample> bs = bsdf_sample_direction(s, wo, u_bsdf, u_lobe);
+        if (!bs) break;
+        throughput *= bs->weight;
+        if (is_black(throughput)) break;
+
+        if (!delta && options.integrator == integrator_type::direct) {
+            // The last segment: light straight from the environment, or nothing.
+            ++result.rays;
+            if (!ctx.accel.occluded(spawn_ray(s.p, s.ng, bs->wi)))
+                result.radiance += throughput * env_hit(ctx, bs->wi, false, bs->pdf);
+            break;
+        }
+        after_delta = bs->delta;
+        last_pdf = bs->pdf;
+        r = spawn_ray(s.p, s.ng, bs->wi);
+
+        if (options.integrator == integrator_type::path && bounce >= 3) {
+            // Russian roulette, weighted by the survival probability.
+            float survive = std::min(max_component(throughput), 0.95f);
+            if (beauty.next1d() >= survive) break;
+            throughput = throughput / survive;
+        }
+    }
+    return result;
+}
+
+}  // namespace iblab

@@ -1,0 +1,61 @@
+// The two ground-truth integrators. `path`: full global illumination. `direct`: the lecture's
+// shading integral with visibility and no interreflection: a diffuse or glossy point gets light
+// only straight from the environment and the punctual lights; mirror and glass chains are
+// followed exactly until such a point or the environment.
+#pragma once
+
+#include <cstdint>
+
+#include "renderer/bsdf.h"
+#include "renderer/bvh.h"
+#include "renderer/env_sampling.h"
+#include "renderer/rng.h"
+#include "renderer/scene.h"
+
+namespace iblab {
+
+enum class integrator_type { path, direct };
+
+struct trace_options {
+    integrator_type integrator = integrator_type::path;
+    int max_depth = 64;  // scattering events per path
+    float ao_distance = INFINITY;
+    bool ao = false, irradiance = false, visible_irradiance = false;  // first-hit estimates wanted
+};
+
+/// What one camera sample sees at its first hit (zero for the background).
+struct first_hit {
+    bool hit = false;
+    vec3 albedo, normal;
+    float depth = 0;  // distance from the camera centre, metres
+    float ao = 0;     // one cosine-weighted visibility sample
+    vec3 irradiance, visible_irradiance;  // one-sample MIS estimates of E(n), integral of V L cos
+};
+
+struct sample_result {
+    vec3 radiance;
+    first_hit first;
+    uint32_t rays = 0;
+};
+
+struct render_context {
+    const scene& s;
+    const bvh& accel;
+    const env_sampler& env;
+};
+
+/// Radiance along a camera ray. `aov_sampler` feeds the first-hit estimates, so that asking
+/// for extra layers leaves the beauty image unchanged.
+sample_result trace_sample(const render_context& ctx, const trace_options& options, const ray& camera_ray,
+                           sampler& beauty_sampler, sampler& aov_sampler);
+
+/// The hit point as the BSDF sees it; normals face wo except for a dielectric.
+surface make_surface(const scene& s, const hit& h, vec3 wo);
+
+/// A ray leaving p towards dir, its origin offset along the geometric normal to dir's side by
+/// an amount that scales with |p|.
+ray spawn_ray(vec3 p, vec3 ng, vec3 dir, float tmax = INFINITY);
+
+std::string to_string(integrator_type type);
+
+}  // namespace iblab

@@ -1,0 +1,223 @@
+#include "renderer/render.h"
+
+#include <fmt/core.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_scheduler_observer.h>
+#include <xmmintrin.h>
+#include <pmmintrin.h>
+
+#include <chrono>
+#include <thread>
+
+#include "renderer/error.h"
+
+namespace iblab {
+
+namespace {
+
+constexpr int tile_size = 16;
+constexpr uint64_t aov_stream = 0x5a0f5eedull;
+
+void set_flush_to_zero() {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+// Flush-to-zero and denormals-are-zero on every worker that joins the arena.
+class flush_to_zero_observer : public tbb::task_scheduler_observer {
+public:
+    explicit flush_to_zero_observer(tbb::task_arena& arena) : tbb::task_scheduler_observer(arena) { observe(true); }
+    ~flush_to_zero_observer() override { observe(false); }
+    void on_scheduler_entry(bool) override { set_flush_to_zero(); }
+};
+
+int channels_of(aov_kind kind) { return kind == aov_kind::depth || kind == aov_kind::ao ? 1 : 3; }
+
+// Per-pixel running sums, in double, in the fixed order of the passes.
+struct accumulator {
+    int width, height;
+    std::vector<double> mean, m2;  // Welford, RGB
+    std::vector<std::vector<double>> layer_sums;  // per requested layer (not variance)
+};
+
+std::string format_duration(double seconds) {
+    if (!std::isfinite(seconds)) return "?";
+    int s = int(seconds + 0.5);
+    return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60) : fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
+}  // namespace
+
+std::string to_string(aov_kind kind) {
+    switch (kind) {
+        case aov_kind::albedo: return "albedo";
+        case aov_kind::normal: return "normal";
+        case aov_kind::depth: return "depth";
+        case aov_kind::ao: return "ao";
+        case aov_kind::irradiance: return "irradiance";
+        case aov_kind::visible_irradiance: return "visible_irradiance";
+        case aov_kind::variance: return "variance";
+    }
+    return "?";
+}
+
+std::vector<aov_kind> parse_aovs(const std::string& list) {
+    std::vector<aov_kind> result;
+    size_t start = 0;
+    while (start <= list.size() && !list.empty()) {
+        size_t end = list.find(',', start);
+        std::string name = list.substr(start, end == std::string::npos ? std::string::npos : end - start);
+        bool found = false;
+        for (aov_kind k : {aov_kind::albedo, aov_kind::normal, aov_kind::depth, aov_kind::ao, aov_kind::irradiance,
+                           aov_kind::visible_irradiance, aov_kind::variance})
+            if (name == to_string(k)) {
+                if (std::find(result.begin(), result.end(), k) == result.end()) result.push_back(k);
+                found = true;
+            }
+        if (!found)
+            throw error("--aov", fmt::format("unknown layer '{}' (albedo, normal, depth, ao, irradiance, "
+                                             "visible_irradiance, variance)", name));
+        if (end == std::string::npos) break;
+        start = end + 1;
+    }
+    return result;
+}
+
+vec2 film_sample(uint64_t seed, int x, int y, int width, uint32_t sample_index) {
+    sampler camera_sampler(seed, uint64_t(y) * uint64_t(width) + uint64_t(x), sample_index);
+    vec2 u = camera_sampler.next2d();
+    return {float(x) + u.x, float(y) + u.y};
+}
+
+render_result render(const scene& s, const bvh& accel, const render_options& options) {
+    IBLAB_CHECK(options.spp > 0);
+    const int width = s.film.width, height = s.film.height;
+    const size_t pixels = size_t(width) * height;
+    env_sampler env(s.env);
+    render_context ctx{s, accel, env};
+    auto wants = [&](aov_kind k) { return std::find(options.aovs.begin(), options.aovs.end(), k) != options.aovs.end(); };
+    trace_options trace;
+    trace.integrator = options.integrator;
+    trace.max_depth = options.max_depth;
+    trace.ao_distance = options.ao_distance;
+    trace.ao = wants(aov_kind::ao);
+    trace.irradiance = wants(aov_kind::irradiance);
+    trace.visible_irradiance = wants(aov_kind::visible_irradiance);
+
+    accumulator acc{width, height, std::vector<double>(pixels * 3), std::vector<double>(pixels * 3), {}};
+    for (aov_kind k : options.aovs)
+        acc.layer_sums.emplace_back(k == aov_kind::variance ? 0 : pixels * size_t(channels_of(k)));
+
+    int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
+    tbb::task_arena arena(std::max(threads, 1));
+    flush_to_zero_observer observer(arena);
+    struct counters {
+        uint64_t rays = 0, nonfinite = 0;
+    };
+    tbb::enumerable_thread_specific<counters> per_thread;
+
+    const int tiles_x = (width + tile_size - 1) / tile_size, tiles_y = (height + tile_size - 1) / tile_size;
+    auto render_pass = [&](uint32_t pass) {
+        tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& range) {
+            counters& count = per_thread.local();
+            for (int tile = range.begin(); tile != range.end(); ++tile) {
+                int x0 = (tile % tiles_x) * tile_size, y0 = (tile / tiles_x) * tile_size;
+                for (int y = y0; y < std::min(y0 + tile_size, height); ++y)
+                    for (int x = x0; x < std::min(x0 + tile_size, width); ++x) {
+                        size_t p = size_t(y) * width + x;
+                        vec2 film_point = film_sample(options.seed, x, y, width, pass);
+                        sampler beauty(options.seed, p, pass);
+                        beauty.next2d();  // the camera's draw
+                        sampler aov(hash(options.seed, aov_stream), p, pass);
+                        ray r{s.camera.position, camera_direction(s.camera, s.film, film_point.x, film_point.y)};
+                        sample_result sample = trace_sample(ctx, trace, r, beauty, aov);
+                        count.rays += sample.rays;
+                        vec3 L = sample.radiance;
+                        if (!is_finite(L)) {
+                            ++count.nonfinite;
+                            L = vec3(0);
+                        }
+                        double n = double(pass) + 1;
+                        for (int c = 0; c < 3; ++c) {
+                            double& mean = acc.mean[p * 3 + size_t(c)];
+                            double delta = double(L[c]) - mean;
+                            mean += delta / n;
+                            acc.m2[p * 3 + size_t(c)] += delta * (double(L[c]) - mean);
+                        }
+                        const first_hit& f = sample.first;
+                        for (size_t l = 0; l < options.aovs.size(); ++l) {
+                            double* sums = acc.layer_sums[l].data();
+                            auto add = [&](vec3 v) {
+                                for (int c = 0; c < 3; ++c) sums[p * 3 + size_t(c)] += double(v[c]);
+                            };
+                            switch (options.aovs[l]) {
+                                case aov_kind::albedo: add(f.albedo); break;
+                                case aov_kind::normal: add(f.normal); break;
+                                case aov_kind::irradiance: add(f.irradiance); break;
+                                case aov_kind::visible_irradiance: add(f.visible_irradiance); break;
+                                case aov_kind::depth: sums[p] += double(f.depth); break;
+                                case aov_kind::ao: sums[p] += double(f.ao); break;
+                                case aov_kind::variance: break;
+                            }
+                        }
+                    }
+            }
+        });
+    };
+
+    using clock = std::chrono::steady_clock;
+    auto start = clock::now();
+    auto seconds_since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+    double last_print = -1;
+    int spp = 0;
+    set_flush_to_zero();
+    arena.execute([&] {
+        while (spp < options.spp) {
+            double elapsed = seconds_since(start);
+            // whole passes only: stop before a pass that would overrun the budget
+            if (options.time_budget > 0 && spp > 0 && elapsed + elapsed / spp > options.time_budget) break;
+            render_pass(uint32_t(spp));
+            ++spp;
+            elapsed = seconds_since(start);
+            if (!options.quiet && (elapsed - last_print > 0.5 || spp == options.spp)) {
+                last_print = elapsed;
+                uint64_t rays = 0;
+                for (const counters& c : per_thread) rays += c.rays;
+                double eta = options.time_budget > 0 ? std::max(0.0, options.time_budget - elapsed)
+                                                     : elapsed / spp * (options.spp - spp);
+                if (options.time_budget > 0 && options.spp < std::numeric_limits<int>::max())
+                    eta = std::min(eta, elapsed / spp * (options.spp - spp));
+                fmt::print(stderr, "\rrender: {} spp{}  {:.2f} Msamples/s  {:.2f} Mrays/s  ETA {}   ", spp,
+                           options.spp < std::numeric_limits<int>::max() ? fmt::format("/{}", options.spp) : "",
+                           double(spp) * double(pixels) / elapsed * 1e-6, double(rays) / elapsed * 1e-6,
+                           format_duration(eta));
+            }
+        }
+    });
+    if (!options.quiet) fmt::print(stderr, "\n");
+
+    render_result result;
+    result.seconds = seconds_since(start);
+    result.spp = spp;
+    for (const counters& c : per_thread) {
+        result.rays += c.rays;
+        result.nonfinite_samples += c.nonfinite;
+    }
+    result.beauty = image(width, height, 3);
+    for (size_t i = 0; i < pixels * 3; ++i) result.beauty.data[i] = float(acc.mean[i]);
+    for (size_t l = 0; l < options.aovs.size(); ++l) {
+        aov_kind k = options.aovs[l];
+        image layer(width, height, channels_of(k));
+        for (size_t i = 0; i < layer.data.size(); ++i)
+            layer.data[i] = k == aov_kind::variance
+                                ? (spp > 1 ? float(acc.m2[i] / (spp - 1) / spp) : 0.0f)  // variance of the mean
+                                : float(acc.layer_sums[l][i] / spp);
+        result.layers.emplace_back(k, std::move(layer));
+    }
+    return result;
+}
+
+}  // namespace iblab

@@ -1,0 +1,47 @@
+// Rendering a scene: whole passes of one sample per pixel over tiles on every core, with the
+// beauty image, the extra layers and what it measured.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "renderer/image.h"
+#include "renderer/integrator.h"
+
+namespace iblab {
+
+enum class aov_kind { albedo, normal, depth, ao, irradiance, visible_irradiance, variance };
+
+std::string to_string(aov_kind kind);
+/// Parses a comma-separated list of layer names; throws iblab::error naming a wrong one.
+std::vector<aov_kind> parse_aovs(const std::string& list);
+
+struct render_options {
+    integrator_type integrator = integrator_type::path;
+    int spp = 64;             // samples per pixel (the most, with a time budget)
+    double time_budget = 0;   // seconds; 0: none. Only whole passes are rendered.
+    int threads = 0;          // 0: every core
+    int max_depth = 64;
+    float ao_distance = INFINITY;
+    uint64_t seed = 0;
+    std::vector<aov_kind> aovs;
+    bool quiet = false;  // no progress line
+};
+
+struct render_result {
+    image beauty;  // RGB, the mean over samples
+    std::vector<std::pair<aov_kind, image>> layers;
+    int spp = 0;
+    double seconds = 0;
+    uint64_t rays = 0;
+    uint64_t nonfinite_samples = 0;  // dropped; a bug if ever non-zero
+};
+
+render_result render(const scene& s, const bvh& accel, const render_options& options);
+
+/// The film point of a (pixel, sample index): what every renderer of the project uses, so that
+/// the ground truth and the approximations trace the same camera rays.
+vec2 film_sample(uint64_t seed, int x, int y, int width, uint32_t sample_index);
+
+}  // namespace iblab

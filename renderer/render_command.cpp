@@ -1,0 +1,94 @@
+#include "renderer/render_command.h"
+
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "renderer/bvh.h"
+#include "renderer/dispersion.h"
+#include "renderer/error.h"
+#include "version.h"
+
+namespace iblab {
+
+namespace fs = std::filesystem;
+
+std::string temporary_path(const std::string& path) {
+    return fmt::format("{}.tmp{}", path, getpid());
+}
+
+image preview_image(const image& linear) {
+    image out(linear.width, linear.height, 3);
+    for (size_t i = 0; i < out.data.size(); ++i) {
+        float c = std::clamp(linear.data[i], 0.0f, 1.0f);
+        out.data[i] = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
+    }
+    return out;
+}
+
+void render_command(const render_command_options& options) {
+    const std::string& output = options.output;
+    fs::path out_path(output);
+    if (out_path.extension() != ".exr") throw error(output, "the output must be an .exr file");
+    if (!out_path.parent_path().empty() && !fs::is_directory(out_path.parent_path()))
+        fs::create_directories(out_path.parent_path());
+    scene s = load_scene(options.scene);
+    bvh accel(s);
+    render_result result = render(s, accel, options.render);
+    if (result.nonfinite_samples > 0)
+        warn(fmt::format("{} non-finite samples were dropped (a renderer bug)", result.nonfinite_samples));
+
+    std::vector<image_layer> layers{{"", &result.beauty}};
+    for (const auto& [kind, layer] : result.layers) layers.push_back({to_string(kind), &layer});
+
+    const render_options& r = options.render;
+    nlohmann::json aovs = nlohmann::json::array();
+    for (aov_kind k : r.aovs) aovs.push_back(to_string(k));
+    size_t triangles = 0;
+    for (const mesh& m : s.meshes) triangles += m.triangles.size();
+    nlohmann::json info = {
+        {"program", "iblab render"},
+        {"version", IBLAB_VERSION},
+        {"scene", options.scene.path},
+        {"environment", {{"file", s.env.file}, {"layout", to_string(s.env.layout)},
+                         {"width", s.env.width}, {"height", s.env.height},
+                         {"rotation_deg", s.env.rotation_deg}, {"clamped_negative_texels", s.env.clamped_texels}}},
+        {"film", {{"width", s.film.width}, {"height", s.film.height}}},
+        {"triangles", triangles},
+        {"options", {{"integrator", to_string(r.integrator)}, {"spp", r.spp}, {"time_budget_s", r.time_budget},
+                     {"threads", r.threads}, {"max_depth", r.max_depth},
+                     {"ao_distance", std::isfinite(r.ao_distance) ? nlohmann::json(r.ao_distance) : nlohmann::json("infinite")},
+                     {"aov", aovs}}},
+        {"seed", r.seed},
+        {"spp", result.spp},
+        {"seconds", result.seconds},
+        {"rays", result.rays},
+        {"rays_per_second", result.seconds > 0 ? double(result.rays) / result.seconds : 0.0},
+        {"samples_per_second", result.seconds > 0 ? double(result.spp) * s.film.width * s.film.height / result.seconds : 0.0},
+        {"nonfinite_samples", result.nonfinite_samples},
+        {"dispersion_wavelengths_nm", channel_wavelengths_nm},
+        {"layers", "beauty in R, G, B; extra layers as <layer>.R/G/B, or <layer>.Y for depth and ao"},
+    };
+
+    std::string json_path = output + ".json";
+    std::string png_path = out_path.replace_extension(".png").string();
+    std::string exr_tmp = temporary_path(output), json_tmp = temporary_path(json_path), png_tmp = temporary_path(png_path);
+    try {
+        write_exr(exr_tmp, layers);
+        write_png(png_tmp, preview_image(result.beauty),
+                  "iblab preview, tone-mapped: linear radiance clamped to [0, 1], sRGB transfer function. "
+                  "The data is in " + fs::path(output).filename().string());
+        std::ofstream(json_tmp) << info.dump(2) << "\n";
+        fs::rename(exr_tmp, output);
+        fs::rename(png_tmp, png_path);
+        fs::rename(json_tmp, json_path);
+    } catch (...) {
+        for (const std::string& tmp : {exr_tmp, json_tmp, png_tmp}) fs::remove(tmp);
+        throw;
+    }
+}
+
+}  // namespace iblab

@@ -1,0 +1,27 @@
+// `iblab render`: load a scene, render it, write the image, its .json and a PNG preview.
+#pragma once
+
+#include <string>
+
+#include "renderer/render.h"
+#include "renderer/scene.h"
+
+namespace iblab {
+
+struct render_command_options {
+    scene_request scene;
+    render_options render;
+    std::string output = "out.exr";
+};
+
+/// Writes `output` (EXR: beauty and layers), `output + ".json"` and the preview (`.png` in
+/// place of the extension), all or nothing. Throws iblab::error.
+void render_command(const render_command_options& options);
+
+/// The tone-mapped preview: clamp to [0, 1], then the sRGB transfer function.
+image preview_image(const image& linear_rgb);
+
+/// Writes through a temporary file and renames it, so a killed run leaves no partial output.
+std::string temporary_path(const std::string& path);
+
+}  // namespace iblab

@@ -1,0 +1,57 @@
+#include "renderer/rng.h"
+
+namespace iblab {
+
+namespace {
+
+uint32_t reverse_bits(uint32_t x) {
+    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+    x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+    x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+    return (x >> 16) | (x << 16);
+}
+
+// Laine and Karras (2011) hash: each output bit depends only on the input bits below it,
+// so on bit-reversed values it permutes every aligned dyadic interval within its parent.
+uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+
+uint32_t sobol_bits_dim1(uint32_t index) {
+    // Direction numbers of Sobol's second dimension (primitive polynomial x + 1).
+    uint32_t result = 0;
+    for (uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1)
+        if (index & 1u) result ^= v;
+    return result;
+}
+
+}  // namespace
+
+uint32_t owen_scramble(uint32_t value, uint32_t seed) {
+    return reverse_bits(laine_karras_permutation(reverse_bits(value), seed));
+}
+
+vec2 sobol_2d(uint32_t index) {
+    return {float(reverse_bits(index) >> 8) * 0x1p-24f, float(sobol_bits_dim1(index) >> 8) * 0x1p-24f};
+}
+
+sampler::sampler(uint64_t seed, uint64_t pixel, uint32_t sample_index)
+    : pixel_seed_(hash(seed, pixel)), sample_index_(sample_index), rng_(pixel_seed_, sample_index) {}
+
+vec2 sampler::next2d() {
+    int draw = draw_++;
+    if (draw >= stratified_draws) return {to_unit_float(rng_.next()), to_unit_float(rng_.next())};
+    uint64_t h = hash(pixel_seed_, uint64_t(draw));
+    uint32_t index = owen_scramble(sample_index_, uint32_t(h));
+    uint32_t x = owen_scramble(reverse_bits(index), uint32_t(h >> 32));
+    uint32_t y = owen_scramble(sobol_bits_dim1(index), uint32_t(mix64(h)));
+    return {to_unit_float(x), to_unit_float(y)};
+}
+
+}  // namespace iblab

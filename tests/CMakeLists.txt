@@ -1,0 +1,1 @@
+add_executable(iblab_tests test_main.cpp)
