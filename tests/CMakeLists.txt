@@ -1,1 +1,10 @@
-add_executable(iblab_tests test_main.cpp)
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(iblab_tests ${test_sources} chi2.cpp)
+target_link_libraries(iblab_tests PRIVATE iblab_renderer GTest::gtest GTest::gtest_main)
+target_compile_definitions(iblab_tests PRIVATE
+  IBLAB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  IBLAB_TEST_BAD="${CMAKE_CURRENT_SOURCE_DIR}/bad"
+  IBLAB_SCENES="${PROJECT_SOURCE_DIR}/scenes"
+  IBLAB_BINARY="$<TARGET_FILE:iblab>")
+include(GoogleTest)
+gtest_discover_tests(iblab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

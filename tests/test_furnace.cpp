@@ -1,0 +1,172 @@
+// Analytic scenes that must render to known values: furnaces in a constant environment, a
+// Lambertian sphere under a linear environment, and ambient occlusion under a sphere.
+#include <gtest/gtest.h>
+
+#include "renderer/bvh.h"
+#include "renderer/render.h"
+#include "tests/test_scenes.h"
+
+namespace iblab {
+namespace {
+
+using testing::make_scene;
+using testing::make_sphere;
+
+// A camera at distance 4 from a unit sphere at the origin, with a field of view so narrow
+// that every pixel sees the sphere.
+camera sphere_camera() { return look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180); }
+
+render_result render_scene(const scene& s, int spp, std::vector<aov_kind> aovs, integrator_type integrator = integrator_type::path) {
+    bvh accel(s);
+    render_options options;
+    options.spp = spp;
+    options.quiet = true;
+    options.integrator = integrator;
+    options.aovs = std::move(aovs);
+    options.seed = 7;
+    return render(s, accel, options);
+}
+
+const image& layer(const render_result& r, aov_kind kind) {
+    for (const auto& [k, img] : r.layers)
+        if (k == kind) return img;
+    throw std::runtime_error("missing layer");
+}
+
+// Every pixel's value against its expectation, by the pixel's own standard error: the image
+// mean within 3 standard errors, no pixel beyond 5, and at most 1% of pixels beyond 3 (as
+// for Gaussian noise, where 0.27% would be).
+void expect_within_noise(const image& value, const image& variance, const std::function<float(int, int, int)>& expected) {
+    double sum_diff = 0, sum_var = 0;
+    int beyond_3 = 0, count = 0;
+    for (int y = 0; y < value.height; ++y)
+        for (int x = 0; x < value.width; ++x)
+            for (int c = 0; c < value.channels; ++c) {
+                double d = double(value.at(x, y, c)) - double(expected(x, y, c));
+                double se = std::sqrt(double(variance.at(x, y, c)));
+                ASSERT_LE(std::abs(d), 5 * se + 1e-6) << "pixel (" << x << ", " << y << ") channel " << c
+                                                      << " value " << value.at(x, y, c) << " expected " << expected(x, y, c);
+                beyond_3 += std::abs(d) > 3 * se + 1e-6;
+                sum_diff += d;
+                sum_var += se * se;
+                ++count;
+            }
+    EXPECT_LE(beyond_3, std::max(1, count / 100)) << "pixels beyond 3 standard errors";
+    double mean_diff = sum_diff / count, mean_se = std::sqrt(sum_var) / count;
+    EXPECT_LE(std::abs(mean_diff), 3 * mean_se + 1e-7) << "image mean off by " << mean_diff << ", standard error " << mean_se;
+}
+
+// For a layer without its own variance: pixels are independent estimates of the same value,
+// so their spread gives the standard error of the mean.
+void expect_constant_within_noise(const image& value, double expected) {
+    double sum = 0, sum2 = 0;
+    size_t n = value.data.size();
+    for (float v : value.data) {
+        sum += double(v);
+        sum2 += double(v) * double(v);
+    }
+    double mean = sum / double(n), sd = std::sqrt(std::max(0.0, sum2 / double(n) - mean * mean));
+    EXPECT_NEAR(mean, expected, 4 * sd / std::sqrt(double(n)) + 1e-6) << "pixel spread " << sd;
+    for (float v : value.data) ASSERT_NEAR(double(v), expected, 6 * sd + 1e-6);
+}
+
+TEST(furnace, lambertian_sphere_renders_its_albedo) {
+    for (float rho : {0.2f, 0.5f, 0.9f}) {
+        scene s = make_scene({make_sphere({0, 0, 0}, 1, 48, 24, false, 0)}, {testing::lambertian(vec3(rho))},
+                             constant_envmap(vec3(1)), sphere_camera(), 16, 16);
+        for (integrator_type integrator : {integrator_type::path, integrator_type::direct}) {
+            render_result r = render_scene(s, 256, {aov_kind::variance}, integrator);
+            EXPECT_EQ(r.nonfinite_samples, 0u);
+            expect_within_noise(r.beauty, layer(r, aov_kind::variance), [&](int, int, int) { return rho; });
+        }
+    }
+}
+
+TEST(furnace, mirror_sphere_renders_exactly_one) {
+    scene s = make_scene({make_sphere({0, 0, 0}, 1, 48, 24, true, 0)}, {testing::mirror()}, constant_envmap(vec3(1)),
+                         sphere_camera(), 16, 16);
+    render_result r = render_scene(s, 16, {});
+    for (float v : r.beauty.data) ASSERT_NEAR(v, 1.0f, 1e-5f);
+}
+
+TEST(furnace, glass_sphere_renders_one) {
+    for (bool smooth : {false, true}) {
+        scene s = make_scene({make_sphere({0, 0, 0}, 1, 64, 32, smooth, 0)}, {testing::glass(1.5f)},
+                             constant_envmap(vec3(1)), sphere_camera(), 16, 16);
+        render_result r = render_scene(s, 256, {aov_kind::variance});
+        expect_within_noise(r.beauty, layer(r, aov_kind::variance), [](int, int, int) { return 1.0f; });
+    }
+}
+
+TEST(furnace, dispersive_glass_sphere_renders_one) {
+    scene s = make_scene({make_sphere({0, 0, 0}, 1, 64, 32, false, 0)}, {testing::glass(1.5f, 20)},
+                         constant_envmap(vec3(1)), sphere_camera(), 16, 16);
+    render_result r = render_scene(s, 512, {aov_kind::variance});
+    expect_within_noise(r.beauty, layer(r, aov_kind::variance), [](int, int, int) { return 1.0f; });
+}
+
+TEST(furnace, irradiance_is_pi_everywhere) {
+    scene s = make_scene({make_sphere({0, 0, 0}, 1, 48, 24, true, 0)}, {testing::lambertian(vec3(0.5f))},
+                         constant_envmap(vec3(1)), sphere_camera(), 16, 16);
+    render_result r = render_scene(s, 64, {aov_kind::irradiance, aov_kind::visible_irradiance});
+    expect_constant_within_noise(layer(r, aov_kind::irradiance), pi);
+    // a convex object sees the whole environment above its surface
+    expect_constant_within_noise(layer(r, aov_kind::visible_irradiance), pi);
+}
+
+TEST(furnace, ao_under_a_sphere) {
+    // A small patch facing +Y, a black sphere of radius 1 whose centre is 3 above it:
+    // a = 1 - (r / d)^2 = 0.8889.
+    scene s = make_scene({testing::make_quad({0, 0, 0}, {0, 1, 0}, 0.05f, 0), make_sphere({0, 3, 0}, 1, 256, 128, false, 1)},
+                         {testing::lambertian(vec3(0.5f)), testing::lambertian(vec3(0))}, constant_envmap(vec3(1)),
+                         look_at({0, 1.5f, 1.5f}, {0, 0, 0}, {0, 1, 0}, 0.5f * pi / 180), 32, 32);
+    render_result r = render_scene(s, 256, {aov_kind::ao, aov_kind::visible_irradiance});
+    const image& ao = layer(r, aov_kind::ao);
+    double mean = 0;
+    for (float v : ao.data) mean += double(v);
+    mean /= double(ao.data.size());
+    double expected = 1 - 1.0 / 9, samples = double(ao.data.size()) * 256;
+    double se = std::sqrt(expected * (1 - expected) / samples);
+    EXPECT_NEAR(mean, expected, 4 * se) << "standard error " << se;
+    // with a constant environment of 1, the visible irradiance is pi times the AO
+    double visible = 0;
+    for (float v : layer(r, aov_kind::visible_irradiance).data) visible += double(v);
+    visible /= double(layer(r, aov_kind::visible_irradiance).data.size());
+    EXPECT_NEAR(visible, double(pi) * expected, 0.01);
+}
+
+TEST(furnace, ao_distance_bounds_the_rays) {
+    scene s = make_scene({testing::make_quad({0, 0, 0}, {0, 1, 0}, 0.05f, 0), make_sphere({0, 3, 0}, 1, 64, 32, false, 0)},
+                         {testing::lambertian(vec3(0.5f))}, constant_envmap(vec3(1)),
+                         look_at({0, 1.5f, 1.5f}, {0, 0, 0}, {0, 1, 0}, 0.5f * pi / 180), 8, 8);
+    bvh accel(s);
+    render_options options;
+    options.spp = 64;
+    options.quiet = true;
+    options.aovs = {aov_kind::ao};
+    options.ao_distance = 1.5f;  // the sphere starts at 2
+    render_result r = render(s, accel, options);
+    for (float v : r.layers[0].second.data) ASSERT_EQ(v, 1.0f);
+}
+
+TEST(linear_environment, lambertian_sphere_renders_rho_times_one_plus_ny_over_3) {
+    // L(w) = 1 + 0.5 w.y, each texel holding the exact mean of L over it (y is uniform in
+    // z = cos(theta) within a lat-long row), gives E(n) = pi (1 + n.y / 3).
+    envmap env = constant_envmap(vec3(1), 256, 128);
+    for (int row = 0; row < env.height; ++row) {
+        float y0 = std::cos(pi * float(row) / float(env.height)), y1 = std::cos(pi * float(row + 1) / float(env.height));
+        for (int col = 0; col < env.width; ++col) env.texels[size_t(row * env.width + col)] = vec3(1 + 0.5f * (y0 + y1) / 2);
+    }
+    float rho = 0.6f;
+    for (camera cam : {sphere_camera(), look_at({0, 4, 0.01f}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180),
+                       look_at({0, -4, 0.01f}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180)}) {
+        scene s = make_scene({make_sphere({0, 0, 0}, 1, 96, 48, false, 0)}, {testing::lambertian(vec3(rho))}, env, cam, 16, 16);
+        render_result r = render_scene(s, 512, {aov_kind::normal, aov_kind::variance});
+        const image& normal = layer(r, aov_kind::normal);
+        expect_within_noise(r.beauty, layer(r, aov_kind::variance),
+                            [&](int x, int y, int) { return rho * (1 + normal.at(x, y, 1) / 3); });
+    }
+}
+
+}  // namespace
+}  // namespace iblab

@@ -1,0 +1,79 @@
+#include "tests/test_scenes.h"
+
+namespace iblab::testing {
+
+mesh make_sphere(vec3 centre, float radius, int segments, int rings, bool smooth, int material) {
+    mesh m;
+    m.name = "sphere";
+    m.material = material;
+    for (int r = 0; r <= rings; ++r)
+        for (int s = 0; s <= segments; ++s) {
+            float theta = pi * float(r) / float(rings), phi = 2 * pi * float(s) / float(segments);
+            vec3 n{std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+            m.positions.push_back(centre + n * radius);
+            if (smooth) m.normals.push_back(n);
+        }
+    auto index = [&](int r, int s) { return uint32_t(r * (segments + 1) + s); };
+    for (int r = 0; r < rings; ++r)
+        for (int s = 0; s < segments; ++s) {
+            // counter-clockwise seen from outside
+            if (r > 0) m.triangles.push_back({index(r, s), index(r, s + 1), index(r + 1, s)});
+            if (r < rings - 1) m.triangles.push_back({index(r, s + 1), index(r + 1, s + 1), index(r + 1, s)});
+        }
+    return m;
+}
+
+mesh make_quad(vec3 centre, vec3 normal, float size, int material) {
+    frame f = frame::from_normal(normalize(normal));
+    mesh m;
+    m.name = "quad";
+    m.material = material;
+    float h = size / 2;
+    for (auto [a, b] : {std::pair{-h, -h}, {h, -h}, {h, h}, {-h, h}}) m.positions.push_back(centre + f.s * a + f.t * b);
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    return m;
+}
+
+scene make_scene(std::vector<mesh> meshes, std::vector<material> materials, envmap env, camera cam, int width,
+                 int height) {
+    scene s;
+    s.source = "test";
+    s.meshes = std::move(meshes);
+    s.materials = std::move(materials);
+    s.env = std::move(env);
+    s.camera = cam;
+    s.film = {width, height};
+    return s;
+}
+
+material lambertian(vec3 albedo) {
+    material m;
+    m.base_color = albedo;
+    return m;
+}
+
+material mirror(vec3 reflectance) {
+    material m;
+    m.type = material_type::mirror;
+    m.base_color = reflectance;
+    return m;
+}
+
+material glass(float ior, float abbe) {
+    material m;
+    m.type = material_type::dielectric;
+    m.base_color = vec3(1);
+    m.ior = ior;
+    m.abbe = abbe;
+    return m;
+}
+
+material glossy(vec3 reflectance, float roughness) {
+    material m;
+    m.type = material_type::glossy;
+    m.base_color = reflectance;
+    m.alpha = roughness * roughness;
+    return m;
+}
+
+}  // namespace iblab::testing

@@ -1,0 +1,23 @@
+// Scenes built in code for the analytic tests.
+#pragma once
+
+#include "renderer/scene.h"
+
+namespace iblab::testing {
+
+/// UV sphere; `smooth` gives it vertex normals, otherwise it is shaded flat (a convex polyhedron).
+mesh make_sphere(vec3 centre, float radius, int segments, int rings, bool smooth, int material);
+
+/// Square of side `size` centred at `centre`, facing `normal`.
+mesh make_quad(vec3 centre, vec3 normal, float size, int material);
+
+/// A scene with the given meshes and materials, a camera and film, lit by `env`.
+scene make_scene(std::vector<mesh> meshes, std::vector<material> materials, envmap env, camera cam,
+                 int width, int height);
+
+material lambertian(vec3 albedo);
+material mirror(vec3 reflectance = vec3(1));
+material glass(float ior = 1.5f, float abbe = 0);
+material glossy(vec3 reflectance, float roughness);
+
+}  // namespace iblab::testing
