@@ -9,7 +9,8 @@ namespace {
 
 // Light from the punctual lights and one environment sample, weighted by MIS against BSDF
 // sampling (power heuristic); the caller multiplies by the path throughput.
-vec3 direct_light(const render_context& ctx, const surface& s, vec3 wo, vec2 u, uint32_t& rays) {
+vec3 direct_light(const render_context& ctx, const surface& s, vec3 wo, vec2 u_texel, vec2 u_point,
+                  uint32_t& rays) {
     vec3 result;
     for (const punctual_light& light : ctx.s.lights) {
         vec3 wi, intensity = light.intensity;
@@ -29,7 +30,7 @@ vec3 direct_light(const render_context& ctx, const surface& s, vec3 wo, vec2 u, 
         if (std::isfinite(distance)) shadow.tmax = length(light.position - shadow.origin);
         if (!ctx.accel.occluded(shadow)) result += f * intensity;
     }
-    if (auto ls = ctx.env.sample(u)) {
+    if (auto ls = ctx.env.sample(u_texel, u_point)) {
         vec3 f = bsdf_eval(s, wo, ls->wi);
         if (!is_black(f)) {
             ++rays;
@@ -42,9 +43,9 @@ vec3 direct_light(const render_context& ctx, const surface& s, vec3 wo, vec2 u, 
 
 // Environment light arriving along a BSDF-sampled direction, MIS-weighted against light sampling.
 vec3 env_hit(const render_context& ctx, vec3 dir, bool after_delta, float bsdf_pdf_value) {
-    vec3 radiance = env_radiance(ctx.s.env, dir);
+    auto [radiance, light_pdf] = ctx.env.lookup(dir);
     if (after_delta) return radiance;
-    return radiance * power_heuristic(bsdf_pdf_value, ctx.env.pdf(dir));
+    return radiance * power_heuristic(bsdf_pdf_value, light_pdf);
 }
 
 // First-hit layers: AO, E(n) and the integral of V L cos, each from one cosine-weighted and
@@ -63,9 +64,11 @@ void first_hit_estimates(const render_context& ctx, const trace_options& options
         wc_visible = out.ao > 0 && std::isinf(options.ao_distance);
     }
     if (!options.irradiance && !options.visible_irradiance) return;
-    auto ls = ctx.env.sample(aov.next2d());
+    vec2 u_texel = aov.next2d();
+    auto ls = ctx.env.sample(u_texel, aov.next2d());
     if (cos_c > 0) {
-        vec3 e = env_radiance(ctx.s.env, wc) * (pi * power_heuristic(cosine_hemisphere_pdf(cos_c), ctx.env.pdf(wc)));
+        auto [radiance, light_pdf] = ctx.env.lookup(wc);
+        vec3 e = radiance * (pi * power_heuristic(cosine_hemisphere_pdf(cos_c), light_pdf));
         out.irradiance += e;
         if (options.visible_irradiance && wc_above) {
             if (!(options.ao && std::isinf(options.ao_distance))) {
@@ -139,6 +142,9 @@ sample_result trace_sample(const render_context& ctx, const trace_options& optio
     float last_pdf = 0;
     int channel = -1;  // chosen wavelength once a dispersive surface is met
     for (int bounce = 0;; ++bounce) {
+        // Drawn before tracing, so that the map's memory is on its way during traversal.
+        vec2 u_texel = beauty.next2d(), u_point = beauty.next2d();
+        ctx.env.prefetch_sample(u_texel);
         ++result.rays;
         std::optional<hit> h = ctx.accel.intersect(r);
         if (!h) {
@@ -170,8 +176,7 @@ sample_result trace_sample(const render_context& ctx, const trace_options& optio
         }
 
         bool delta = is_delta(mat);
-        vec2 u_light = beauty.next2d();
-        if (!delta) result.radiance += throughput * direct_light(ctx, s, wo, u_light, result.rays);
+        if (!delta) result.radiance += throughput * direct_light(ctx, s, wo, u_texel, u_point, result.rays);
         vec2 u_bsdf = beauty.next2d();
         float u_lobe = beauty.next1d();
         std::optional<bsdf_sample> bs = bsdf_sample_direction(s, wo, u_bsdf, u_lobe);
@@ -189,6 +194,7 @@ sample_result trace_sample(const render_context& ctx, const trace_options& optio
         after_delta = bs->delta;
         last_pdf = bs->pdf;
         r = spawn_ray(s.p, s.ng, bs->wi);
+        if (!after_delta) ctx.env.prefetch_lookup(r.direction);  // for the MIS weight if it escapes
 
         if (options.integrator == integrator_type::path && bounce >= 3) {
             // Russian roulette, weighted by the survival probability.

@@ -86,16 +86,13 @@ std::vector<aov_kind> parse_aovs(const std::string& list) {
     return result;
 }
 
-vec2 film_sample(uint64_t seed, int x, int y, int width, uint32_t sample_index) {
-    sampler camera_sampler(seed, uint64_t(y) * uint64_t(width) + uint64_t(x), sample_index);
-    vec2 u = camera_sampler.next2d();
-    return {float(x) + u.x, float(y) + u.y};
-}
-
 render_result render(const scene& s, const bvh& accel, const render_options& options) {
     IBLAB_CHECK(options.spp > 0);
     const int width = s.film.width, height = s.film.height;
     const size_t pixels = size_t(width) * height;
+    using clock = std::chrono::steady_clock;
+    auto start = clock::now();
+    auto seconds_since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
     env_sampler env(s.env);
     render_context ctx{s, accel, env};
     auto wants = [&](aov_kind k) { return std::find(options.aovs.begin(), options.aovs.end(), k) != options.aovs.end(); };
@@ -106,6 +103,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
     trace.ao = wants(aov_kind::ao);
     trace.irradiance = wants(aov_kind::irradiance);
     trace.visible_irradiance = wants(aov_kind::visible_irradiance);
+    const bool first_hit_layers = trace.ao || trace.irradiance || trace.visible_irradiance;
 
     accumulator acc{width, height, std::vector<double>(pixels * 3), std::vector<double>(pixels * 3), {}};
     for (aov_kind k : options.aovs)
@@ -128,12 +126,16 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
                 for (int y = y0; y < std::min(y0 + tile_size, height); ++y)
                     for (int x = x0; x < std::min(x0 + tile_size, width); ++x) {
                         size_t p = size_t(y) * width + x;
-                        vec2 film_point = film_sample(options.seed, x, y, width, pass);
-                        sampler beauty(options.seed, p, pass);
-                        beauty.next2d();  // the camera's draw
-                        sampler aov(hash(options.seed, aov_stream), p, pass);
+                        sampler beauty = pixel_sampler(options.seed, x, y, width, pass);
+                        vec2 film_point = film_sample(beauty, x, y);
                         ray r{s.camera.position, camera_direction(s.camera, s.film, film_point.x, film_point.y)};
-                        sample_result sample = trace_sample(ctx, trace, r, beauty, aov);
+                        sample_result sample;
+                        if (first_hit_layers) {
+                            sampler aov = pixel_sampler(hash(options.seed, aov_stream), x, y, width, pass);
+                            sample = trace_sample(ctx, trace, r, beauty, aov);
+                        } else {
+                            sample = trace_sample(ctx, trace, r, beauty, beauty);  // draws nothing from aov
+                        }
                         count.rays += sample.rays;
                         vec3 L = sample.radiance;
                         if (!is_finite(L)) {
@@ -168,9 +170,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
         });
     };
 
-    using clock = std::chrono::steady_clock;
-    auto start = clock::now();
-    auto seconds_since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+    const double setup_seconds = seconds_since(start);
     double last_print = -1;
     int spp = 0;
     set_flush_to_zero();
@@ -178,7 +178,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
         while (spp < options.spp) {
             double elapsed = seconds_since(start);
             // whole passes only: stop before a pass that would overrun the budget
-            if (options.time_budget > 0 && spp > 0 && elapsed + elapsed / spp > options.time_budget) break;
+            if (options.time_budget > 0 && spp > 0 && elapsed + (elapsed - setup_seconds) / spp > options.time_budget) break;
             render_pass(uint32_t(spp));
             ++spp;
             elapsed = seconds_since(start);
@@ -187,9 +187,9 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
                 uint64_t rays = 0;
                 for (const counters& c : per_thread) rays += c.rays;
                 double eta = options.time_budget > 0 ? std::max(0.0, options.time_budget - elapsed)
-                                                     : elapsed / spp * (options.spp - spp);
+                                                     : (elapsed - setup_seconds) / spp * (options.spp - spp);
                 if (options.time_budget > 0 && options.spp < std::numeric_limits<int>::max())
-                    eta = std::min(eta, elapsed / spp * (options.spp - spp));
+                    eta = std::min(eta, (elapsed - setup_seconds) / spp * (options.spp - spp));
                 fmt::print(stderr, "\rrender: {} spp{}  {:.2f} Msamples/s  {:.2f} Mrays/s  ETA {}   ", spp,
                            options.spp < std::numeric_limits<int>::max() ? fmt::format("/{}", options.spp) : "",
                            double(spp) * double(pixels) / elapsed * 1e-6, double(rays) / elapsed * 1e-6,
@@ -201,6 +201,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
 
     render_result result;
     result.seconds = seconds_since(start);
+    result.setup_seconds = setup_seconds;
     result.spp = spp;
     for (const counters& c : per_thread) {
         result.rays += c.rays;

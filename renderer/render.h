@@ -33,15 +33,24 @@ struct render_result {
     image beauty;  // RGB, the mean over samples
     std::vector<std::pair<aov_kind, image>> layers;
     int spp = 0;
-    double seconds = 0;
+    double seconds = 0;        // the whole render
+    double setup_seconds = 0;  // of which: before the first pass (environment sampler, buffers)
     uint64_t rays = 0;
     uint64_t nonfinite_samples = 0;  // dropped; a bug if ever non-zero
 };
 
 render_result render(const scene& s, const bvh& accel, const render_options& options);
 
-/// The film point of a (pixel, sample index): what every renderer of the project uses, so that
-/// the ground truth and the approximations trace the same camera rays.
-vec2 film_sample(uint64_t seed, int x, int y, int width, uint32_t sample_index);
+/// The sampler of a (pixel, sample index), pixel = y * width + x.
+inline sampler pixel_sampler(uint64_t seed, int x, int y, int width, uint32_t sample_index) {
+    return sampler(seed, uint64_t(y) * uint64_t(width) + uint64_t(x), sample_index);
+}
+
+/// The film point of a pixel: the first draw of its sampler. What every renderer of the project
+/// uses, so that the ground truth and the approximations trace the same camera rays.
+inline vec2 film_sample(sampler& pixel, int x, int y) {
+    vec2 u = pixel.next2d();
+    return {float(x) + u.x, float(y) + u.y};
+}
 
 }  // namespace iblab

@@ -23,12 +23,29 @@ uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
     return x;
 }
 
+// Sobol's second dimension (primitive polynomial x + 1): direction numbers v_0 = 2^31,
+// v_i = v_(i-1) ^ (v_(i-1) >> 1). The generator matrix is applied a byte at a time from
+// tables of the XORs of every subset of 8 direction numbers.
+struct sobol_dim1_tables {
+    uint32_t bytes[4][256];
+    constexpr sobol_dim1_tables() : bytes{} {
+        uint32_t v[32] = {};
+        v[0] = 1u << 31;
+        for (int i = 1; i < 32; ++i) v[i] = v[i - 1] ^ (v[i - 1] >> 1);
+        for (int b = 0; b < 4; ++b)
+            for (uint32_t x = 0; x < 256; ++x) {
+                uint32_t r = 0;
+                for (int bit = 0; bit < 8; ++bit)
+                    if (x & (1u << bit)) r ^= v[8 * b + bit];
+                bytes[b][x] = r;
+            }
+    }
+};
+constexpr sobol_dim1_tables sobol_dim1;
+
 uint32_t sobol_bits_dim1(uint32_t index) {
-    // Direction numbers of Sobol's second dimension (primitive polynomial x + 1).
-    uint32_t result = 0;
-    for (uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1)
-        if (index & 1u) result ^= v;
-    return result;
+    return sobol_dim1.bytes[0][index & 0xff] ^ sobol_dim1.bytes[1][(index >> 8) & 0xff] ^
+           sobol_dim1.bytes[2][(index >> 16) & 0xff] ^ sobol_dim1.bytes[3][index >> 24];
 }
 
 }  // namespace

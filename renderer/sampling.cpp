@@ -1,6 +1,8 @@
 #include "renderer/sampling.h"
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 
 #include "renderer/error.h"
 
@@ -27,30 +29,48 @@ vec3 sample_cosine_hemisphere(vec2 u) {
     return {d.x, d.y, z};
 }
 
-distribution_1d::distribution_1d(std::span<const double> weights)
-    : cdf_(weights.size() + 1, 0.0), probabilities_(weights.size(), 0.0f) {
-    IBLAB_CHECK(!weights.empty());
-    for (size_t i = 0; i < weights.size(); ++i) {
-        IBLAB_CHECK(weights[i] >= 0);
-        cdf_[i + 1] = cdf_[i] + weights[i];
+alias_table::alias_table(std::span<const double> weights) : probabilities_(weights.size(), 0.0f) {
+    IBLAB_CHECK(!weights.empty() && weights.size() <= (size_t(1) << 24));
+    size_t n = weights.size(), slots = std::bit_ceil(n);
+    for (double w : weights) {
+        IBLAB_CHECK(w >= 0 && std::isfinite(w));
+        total_ += w;
     }
-    total_ = cdf_.back();
+    slots_.assign(slots, slot{1.0f, 0});
     if (total_ <= 0) return;  // nothing to sample: probability 0 everywhere
-    for (size_t i = 0; i < weights.size(); ++i) {
-        cdf_[i + 1] /= total_;
-        probabilities_[i] = float(weights[i] / total_);
-    }
-    cdf_.back() = 1.0;
-}
 
-distribution_1d::sample_result distribution_1d::sample(float u) const {
-    // The last cell whose cdf start is <= u, skipping cells of zero probability.
-    auto it = std::upper_bound(cdf_.begin(), cdf_.end(), double(u));
-    int index = std::clamp(int(it - cdf_.begin()) - 1, 0, size() - 1);
-    while (probabilities_[size_t(index)] == 0 && index > 0) --index;
-    double start = cdf_[size_t(index)], width = cdf_[size_t(index) + 1] - start;
-    float remapped = width > 0 ? float((double(u) - start) / width) : 0.0f;
-    return {index, probabilities_[size_t(index)], std::clamp(remapped, 0.0f, 0x1.fffffep-1f)};
+    // Vose: scale to a mean of 1 per slot, pair each light slot with a heavy alias.
+    std::vector<double> scaled(slots, 0.0);
+    std::vector<uint32_t> light, heavy;
+    for (size_t i = 0; i < slots; ++i) {
+        scaled[i] = i < n ? weights[i] * double(slots) / total_ : 0.0;
+        (scaled[i] < 1 ? light : heavy).push_back(uint32_t(i));
+    }
+    while (!light.empty() && !heavy.empty()) {
+        uint32_t l = light.back(), h = heavy.back();
+        light.pop_back();
+        slots_[l] = {float(scaled[l]), h};
+        scaled[h] -= 1 - scaled[l];
+        if (scaled[h] < 1) {
+            heavy.pop_back();
+            light.push_back(h);
+        }
+    }
+    for (uint32_t i : light) slots_[i] = {1.0f, i};  // round-off leftovers
+    for (uint32_t i : heavy) slots_[i] = {1.0f, i};
+
+    // Round thresholds down onto the 24-bit grid of the uniform floats, then report the
+    // probabilities of exactly this table.
+    uint32_t heaviest = uint32_t(std::max_element(weights.begin(), weights.end()) - weights.begin());
+    std::vector<double> probability(n, 0.0);
+    for (size_t k = 0; k < slots; ++k) {
+        slot& s = slots_[k];
+        s.threshold = k < n ? std::floor(s.threshold * 0x1p24f) * 0x1p-24f : 0.0f;
+        if (s.alias >= n) s.alias = heaviest;  // a padding slot left over by round-off
+        if (k < n) probability[k] += double(s.threshold) / double(slots);
+        probability[s.alias] += (1 - double(s.threshold)) / double(slots);
+    }
+    for (size_t i = 0; i < n; ++i) probabilities_[i] = float(probability[i]);
 }
 
 }  // namespace iblab

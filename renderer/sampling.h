@@ -1,6 +1,7 @@
 // Warps from the unit square with their pdfs, and a piecewise-constant 1D distribution.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -20,25 +21,44 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
     return a + b > 0 ? a / (a + b) : 0;
 }
 
-/// Discrete distribution over n cells proportional to non-negative weights; sampling returns
-/// the cell and reuses the random number, rescaled to [0, 1) within the cell.
-class distribution_1d {
+/// A discrete distribution over n cells proportional to non-negative weights, sampled in
+/// constant time by Walker's alias method (Vose's construction): one table read, where a
+/// binary search over a CDF chases several cache misses.
+///
+/// Exactness: the table is padded to a power of two, so that a 24-bit uniform float picks a
+/// slot with probability exactly 1 / slots, and every slot's threshold is rounded to the same
+/// 24-bit grid; probability() reports the rounded table's probabilities, which are exactly
+/// those of sample() (a cell whose weight rounds away gets probability 0, honestly reported).
+class alias_table {
 public:
-    distribution_1d() = default;
-    explicit distribution_1d(std::span<const double> weights);
+    alias_table() = default;
+    explicit alias_table(std::span<const double> weights);
 
     struct sample_result {
         int index;
         float probability;
-        float remapped;  // u rescaled to [0, 1) within the chosen cell
     };
-    sample_result sample(float u) const;
+    /// u.x picks a slot, u.y decides between the slot's own cell and its alias.
+    sample_result sample(vec2 u) const {
+        const slot& s = slots_[size_t(u.x * float(slots_.size()))];
+        int index = u.y < s.threshold ? int(&s - slots_.data()) : int(s.alias);
+        return {index, probabilities_[size_t(index)]};
+    }
     float probability(int index) const { return probabilities_[size_t(index)]; }
     int size() const { return int(probabilities_.size()); }
     double total() const { return total_; }
 
+    /// The table itself: slot k keeps cell k if u.y < threshold(k), else goes to alias(k).
+    size_t slot_count() const { return slots_.size(); }
+    float threshold(size_t slot) const { return slots_[slot].threshold; }
+    uint32_t alias(size_t slot) const { return slots_[slot].alias; }
+
 private:
-    std::vector<double> cdf_;  // n + 1 entries, cdf_[0] = 0, cdf_[n] = 1
+    struct slot {
+        float threshold;  // keep the slot's own cell if u.y < threshold
+        uint32_t alias;
+    };
+    std::vector<slot> slots_;
     std::vector<float> probabilities_;
     double total_ = 0;
 };

@@ -1,0 +1,34 @@
+// An allocator for large tables read at random (an environment map's sampling table): memory
+// aligned to 2 MiB and advised to the kernel as transparent huge pages, so that random reads
+// do not miss in the TLB on every access.
+#pragma once
+
+#include <sys/mman.h>
+
+#include <cstdlib>
+#include <new>
+
+namespace iblab {
+
+template <typename T>
+struct huge_page_allocator {
+    using value_type = T;
+    static constexpr size_t huge_page = size_t(2) << 20;
+
+    huge_page_allocator() = default;
+    template <typename U>
+    huge_page_allocator(const huge_page_allocator<U>&) {}
+
+    T* allocate(size_t n) {
+        size_t bytes = (n * sizeof(T) + huge_page - 1) / huge_page * huge_page;
+        void* p = std::aligned_alloc(huge_page, bytes);
+        if (!p) throw std::bad_alloc();
+        madvise(p, bytes, MADV_HUGEPAGE);  // advice only: without it the table still works
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, size_t) { std::free(p); }
+    template <typename U>
+    bool operator==(const huge_page_allocator<U>&) const { return true; }
+};
+
+}  // namespace iblab

@@ -1,0 +1,75 @@
+// The image is bit-identical for a seed whatever the thread count; and the sampler's first
+// draws are the (0,2)-sequence they are meant to be.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "renderer/bvh.h"
+#include "renderer/render.h"
+
+namespace iblab {
+namespace {
+
+render_result render_default(int threads, uint64_t seed) {
+    scene_request request;
+    request.path = std::string(IBLAB_SCENES) + "/default.json";
+    request.width = 64;
+    request.height = 48;
+    scene s = load_scene(request);
+    bvh accel(s);
+    render_options options;
+    options.spp = 4;
+    options.threads = threads;
+    options.seed = seed;
+    options.quiet = true;
+    options.aovs = {aov_kind::albedo, aov_kind::normal, aov_kind::depth, aov_kind::ao, aov_kind::irradiance,
+                    aov_kind::visible_irradiance, aov_kind::variance};
+    return render(s, accel, options);
+}
+
+bool same_bits(const image& a, const image& b) {
+    return a.data.size() == b.data.size() && std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(float)) == 0;
+}
+
+TEST(determinism, one_and_two_threads_give_the_same_bits) {
+    render_result one = render_default(1, 3), two = render_default(2, 3);
+    EXPECT_TRUE(same_bits(one.beauty, two.beauty));
+    ASSERT_EQ(one.layers.size(), two.layers.size());
+    for (size_t i = 0; i < one.layers.size(); ++i)
+        EXPECT_TRUE(same_bits(one.layers[i].second, two.layers[i].second)) << to_string(one.layers[i].first);
+    EXPECT_EQ(one.rays, two.rays);
+    // and another seed gives another image
+    EXPECT_FALSE(same_bits(one.beauty, render_default(2, 4).beauty));
+}
+
+TEST(sampler, sobol_second_dimension_is_the_known_sequence) {
+    const float expected[8] = {0, 0.5f, 0.75f, 0.25f, 0.625f, 0.125f, 0.375f, 0.875f};
+    for (uint32_t i = 0; i < 8; ++i) EXPECT_EQ(sobol_2d(i).y, expected[i]) << i;
+}
+
+TEST(sampler, first_draws_of_a_pixel_are_a_0_2_net) {
+    // For 2^m samples of one pixel, each elementary interval of area 2^-m holds one point.
+    for (int draw = 0; draw < sampler::stratified_draws; ++draw)
+        for (int m = 2; m <= 8; m += 2) {
+            uint32_t n = 1u << m;
+            for (int kx = 0; kx <= m; ++kx) {
+                uint32_t cells_x = 1u << kx, cells_y = 1u << (m - kx);
+                std::vector<int> count(n, 0);
+                for (uint32_t i = 0; i < n; ++i) {
+                    sampler s(11, 1234, i);
+                    vec2 u;
+                    for (int d = 0; d <= draw; ++d) u = s.next2d();
+                    ++count[size_t(uint32_t(u.y * float(cells_y)) * cells_x + uint32_t(u.x * float(cells_x)))];
+                }
+                for (int c : count) ASSERT_EQ(c, 1) << "draw " << draw << ", m " << m << ", kx " << kx;
+            }
+        }
+}
+
+TEST(sampler, streams_differ_between_pixels) {
+    sampler a(1, 10, 0), b(1, 11, 0);
+    EXPECT_NE(a.next2d().x, b.next2d().x);
+}
+
+}  // namespace
+}  // namespace iblab

@@ -1,0 +1,315 @@
+// Loading scenes: glTF through tinygltf (transforms, indices, normals, materials, cameras,
+// lights), the scene card, and bad input: one clear line naming the file, a non-zero exit,
+// no partial output.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "renderer/error.h"
+#include "renderer/image.h"
+#include "renderer/scene.h"
+
+namespace iblab {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+struct temp_dir {
+    fs::path path;
+    temp_dir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path = fs::temp_directory_path() / ("iblab_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~temp_dir() { fs::remove_all(path); }
+    std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+std::string base64(const std::vector<unsigned char>& bytes) {
+    static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < bytes.size(); i += 3) {
+        uint32_t v = uint32_t(bytes[i]) << 16;
+        if (i + 1 < bytes.size()) v |= uint32_t(bytes[i + 1]) << 8;
+        if (i + 2 < bytes.size()) v |= bytes[i + 2];
+        out += table[(v >> 18) & 63];
+        out += table[(v >> 12) & 63];
+        out += i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=';
+        out += i + 2 < bytes.size() ? table[v & 63] : '=';
+    }
+    return out;
+}
+
+// A glTF document under construction: one buffer of raw bytes, accessors appended to it.
+struct gltf_builder {
+    json doc = {{"asset", {{"version", "2.0"}}}, {"bufferViews", json::array()}, {"accessors", json::array()}};
+    std::vector<unsigned char> bytes;
+
+    int add_accessor(const void* data, size_t size, int component_type, const char* type, size_t count) {
+        while (bytes.size() % 4) bytes.push_back(0);
+        size_t offset = bytes.size();
+        bytes.insert(bytes.end(), static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + size);
+        doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", size}});
+        doc["accessors"].push_back({{"bufferView", doc["bufferViews"].size() - 1}, {"componentType", component_type},
+                                    {"type", type}, {"count", count}});
+        return int(doc["accessors"].size()) - 1;
+    }
+    int add_vec3(const std::vector<float>& v) { return add_accessor(v.data(), v.size() * 4, 5126, "VEC3", v.size() / 3); }
+    int add_indices(const std::vector<uint16_t>& v) { return add_accessor(v.data(), v.size() * 2, 5123, "SCALAR", v.size()); }
+
+    std::string write(const std::string& path) {
+        doc["buffers"] = json::array({{{"byteLength", bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}});
+        std::ofstream(path) << doc.dump();
+        return path;
+    }
+};
+
+const std::vector<float> triangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+
+TEST(gltf, non_indexed_triangle_without_material_is_lambertian_08) {
+    temp_dir dir;
+    gltf_builder b;
+    int pos = b.add_vec3(triangle);
+    b.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}}}}}}}};
+    b.doc["nodes"] = {{{"mesh", 0}}};
+    b.doc["scenes"] = {{{"nodes", {0}}}};
+    gltf_content c = load_gltf(b.write(dir.file("t.gltf")));
+    ASSERT_EQ(c.meshes.size(), 1u);
+    EXPECT_EQ(c.meshes[0].triangles.size(), 1u);
+    EXPECT_TRUE(c.meshes[0].normals.empty());
+    const material& m = c.materials[size_t(c.meshes[0].material)];
+    EXPECT_EQ(m.type, material_type::lambertian);
+    EXPECT_FLOAT_EQ(m.base_color.x, 0.8f);
+}
+
+TEST(gltf, node_transforms_apply_to_positions_and_normals) {
+    temp_dir dir;
+    gltf_builder b;
+    int pos = b.add_vec3({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
+    int nrm = b.add_vec3({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+    int idx = b.add_indices({0, 1, 2, 0, 2, 3});
+    b.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"indices", idx}}}}}};
+    // parent: translate (1, 2, 3); child: rotate 90 deg about +Y, scale (2, 1, 1)
+    float s = std::sqrt(0.5f);
+    b.doc["nodes"] = {{{"translation", {1, 2, 3}}, {"children", {1}}},
+                      {{"mesh", 0}, {"rotation", {0, s, 0, s}}, {"scale", {2, 1, 1}}}};
+    b.doc["scenes"] = {{{"nodes", {0}}}};
+    gltf_content c = load_gltf(b.write(dir.file("t.gltf")));
+    ASSERT_EQ(c.meshes.size(), 1u);
+    const mesh& m = c.meshes[0];
+    ASSERT_EQ(m.triangles.size(), 2u);
+    // vertex 1 = (1, 0, 0): scaled to (2, 0, 0), rotated to (0, 0, -2), translated
+    EXPECT_NEAR(m.positions[1].x, 1, 1e-6);
+    EXPECT_NEAR(m.positions[1].y, 2, 1e-6);
+    EXPECT_NEAR(m.positions[1].z, 1, 1e-6);
+    // the normal +Z turns to +X (the scale along x does not bend it)
+    EXPECT_NEAR(m.normals[0].x, 1, 1e-6);
+    EXPECT_NEAR(m.normals[0].z, 0, 1e-6);
+}
+
+TEST(gltf, mirrored_node_keeps_the_front_face) {
+    temp_dir dir;
+    gltf_builder b;
+    int pos = b.add_vec3(triangle);
+    b.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}}}}}}}};
+    b.doc["nodes"] = {{{"mesh", 0}, {"scale", {-1, 1, 1}}}};
+    b.doc["scenes"] = {{{"nodes", {0}}}};
+    gltf_content c = load_gltf(b.write(dir.file("t.gltf")));
+    const mesh& m = c.meshes[0];
+    vec3 p0 = m.positions[m.triangles[0][0]], p1 = m.positions[m.triangles[0][1]], p2 = m.positions[m.triangles[0][2]];
+    // the triangle faced +Z; mirroring x keeps it facing +Z
+    EXPECT_GT(cross(p1 - p0, p2 - p0).z, 0);
+}
+
+TEST(gltf, materials_of_the_conventions_table) {
+    temp_dir dir;
+    gltf_builder b;
+    int pos = b.add_vec3(triangle);
+    b.doc["materials"] = {
+        {{"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.4, 0.6, 1}}, {"metallicFactor", 0}}}},
+        {{"pbrMetallicRoughness", {{"metallicFactor", 1}, {"roughnessFactor", 0}}}},
+        {{"pbrMetallicRoughness", {{"metallicFactor", 1}, {"roughnessFactor", 0.5}}}},
+        {{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 1}}},
+                         {"KHR_materials_ior", {{"ior", 1.7}}},
+                         {"KHR_materials_dispersion", {{"dispersion", 0.5}}}}}}};
+    json prims = json::array();
+    for (int i = 0; i < 4; ++i) prims.push_back({{"attributes", {{"POSITION", pos}}}, {"material", i}});
+    b.doc["meshes"] = {{{"primitives", prims}}};
+    b.doc["nodes"] = {{{"mesh", 0}}};
+    b.doc["scenes"] = {{{"nodes", {0}}}};
+    gltf_content c = load_gltf(b.write(dir.file("t.gltf")));
+    ASSERT_EQ(c.meshes.size(), 4u);
+    auto mat = [&](int i) { return c.materials[size_t(c.meshes[size_t(i)].material)]; };
+    EXPECT_EQ(mat(0).type, material_type::lambertian);
+    EXPECT_FLOAT_EQ(mat(0).base_color.y, 0.4f);
+    EXPECT_EQ(mat(1).type, material_type::mirror);
+    EXPECT_EQ(mat(2).type, material_type::glossy);
+    EXPECT_FLOAT_EQ(mat(2).alpha, 0.25f);
+    EXPECT_EQ(mat(3).type, material_type::dielectric);
+    EXPECT_FLOAT_EQ(mat(3).ior, 1.7f);
+    EXPECT_FLOAT_EQ(mat(3).abbe, 40.0f);  // V = 20 / dispersion
+}
+
+TEST(gltf, camera_and_punctual_lights_are_placed_by_their_nodes) {
+    temp_dir dir;
+    gltf_builder b;
+    int pos = b.add_vec3(triangle);
+    b.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}}}}}}}};
+    b.doc["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}}};
+    b.doc["extensionsUsed"] = {"KHR_lights_punctual"};
+    b.doc["extensions"] = {{"KHR_lights_punctual", {{"lights", {{{"type", "directional"}, {"intensity", 3}, {"color", {1, 0.5, 0.25}}},
+                                                              {{"type", "point"}, {"intensity", 2}}}}}}};
+    float s = std::sqrt(0.5f);
+    b.doc["nodes"] = {{{"mesh", 0}},
+                      {{"camera", 0}, {"translation", {0, 0, 5}}, {"rotation", {0, s, 0, s}}},  // looks down -X
+                      {{"rotation", {-s, 0, 0, s}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},  // shines down
+                      {{"translation", {1, 2, 3}}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}}};
+    b.doc["scenes"] = {{{"nodes", {0, 1, 2, 3}}}};
+    gltf_content c = load_gltf(b.write(dir.file("t.gltf")));
+    ASSERT_EQ(c.cameras.size(), 1u);
+    EXPECT_NEAR(c.cameras[0].position.z, 5, 1e-6);
+    EXPECT_NEAR(c.cameras[0].forward.x, -1, 1e-6);
+    EXPECT_NEAR(c.cameras[0].yfov, 0.5, 1e-6);
+    ASSERT_EQ(c.lights.size(), 2u);
+    EXPECT_EQ(c.lights[0].type, punctual_light::kind::directional);
+    EXPECT_NEAR(c.lights[0].direction.y, -1, 1e-6);
+    EXPECT_FLOAT_EQ(c.lights[0].intensity.y, 1.5f);
+    EXPECT_EQ(c.lights[1].type, punctual_light::kind::point);
+    EXPECT_NEAR(c.lights[1].position.y, 2, 1e-6);
+}
+
+TEST(gltf, base_colour_texture_is_decoded_from_srgb) {
+    temp_dir dir;
+    image png(2, 2, 3);
+    for (float& v : png.data) v = 128.0f / 255.0f;
+    write_png(dir.file("tex.png"), png, "test texture");
+    gltf_builder b;
+    int pos = b.add_vec3(triangle);
+    std::vector<float> uv = {0, 0, 1, 0, 0, 1};
+    int tex = b.add_accessor(uv.data(), uv.size() * 4, 5126, "VEC2", 3);
+    b.doc["images"] = {{{"uri", "tex.png"}}};
+    b.doc["textures"] = {{{"source", 0}}};
+    b.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0}}}}};
+    b.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", tex}}}, {"material", 0}}}}}};
+    b.doc["nodes"] = {{{"mesh", 0}}};
+    b.doc["scenes"] = {{{"nodes", {0}}}};
+    gltf_content c = load_gltf(b.write(dir.file("t.gltf")));
+    ASSERT_EQ(c.textures.size(), 1u);
+    EXPECT_NEAR(sample_texture(c.textures[0], {0.3f, 0.7f}).x, 0.21586, 1e-4);  // sRGB 128 -> linear
+    EXPECT_EQ(c.meshes[0].uvs.size(), 3u);
+}
+
+TEST(gltf, bad_files_throw_naming_the_file) {
+    temp_dir dir;
+    std::ofstream(dir.file("garbage.glb")) << "not a glb at all";
+    EXPECT_THROW(load_gltf(dir.file("garbage.glb")), error);
+    gltf_builder b;
+    int pos = b.add_vec3(triangle);
+    std::vector<uint16_t> idx = {0, 1, 7};
+    int bad = b.add_indices(idx);
+    b.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}}}, {"indices", bad}}}}}};
+    b.doc["nodes"] = {{{"mesh", 0}}};
+    b.doc["scenes"] = {{{"nodes", {0}}}};
+    std::string path = b.write(dir.file("bad_index.gltf"));
+    try {
+        load_gltf(path);
+        FAIL() << "no error";
+    } catch (const error& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+    }
+}
+
+// --- the command line on bad input ---
+
+struct run_result {
+    int status;
+    std::string err;
+};
+
+run_result run_iblab(const std::string& args, const temp_dir& dir) {
+    std::string err_file = dir.file("stderr.txt");
+    int status = std::system((std::string(IBLAB_BINARY) + " " + args + " > /dev/null 2> " + err_file).c_str());
+    std::ifstream in(err_file);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return {status, text};
+}
+
+void expect_clean_failure(const std::string& args, const std::string& names, const temp_dir& dir) {
+    run_result r = run_iblab(args + " -q -o " + dir.file("out/x.exr"), dir);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_NE(r.err.find(names), std::string::npos) << "stderr: " << r.err;
+    EXPECT_NE(r.err.find("iblab: error: "), std::string::npos) << r.err;
+    // one line of error (warnings may come before it)
+    size_t error_at = r.err.find("iblab: error: ");
+    EXPECT_EQ(std::count(r.err.begin() + long(error_at), r.err.end(), '\n'), 1) << r.err;
+    for (const char* f : {"out/x.exr", "out/x.exr.json", "out/x.png"}) EXPECT_FALSE(fs::exists(dir.file(f))) << f;
+}
+
+TEST(bad_input, missing_scene_file) {
+    temp_dir dir;
+    expect_clean_failure("render " + dir.file("nope.json"), dir.file("nope.json") + ": no such file", dir);
+}
+
+TEST(bad_input, card_with_an_unknown_key) {
+    temp_dir dir;
+    std::ofstream(dir.file("card.json")) << R"({"gltf": "x.glb", "colour": 1})";
+    expect_clean_failure("render " + dir.file("card.json"), "unknown key 'colour'", dir);
+}
+
+TEST(bad_input, card_that_is_not_json) {
+    temp_dir dir;
+    std::ofstream(dir.file("card.json")) << "{ not json";
+    expect_clean_failure("render " + dir.file("card.json"), dir.file("card.json") + ": not a scene card", dir);
+}
+
+TEST(bad_input, gltf_without_env) {
+    temp_dir dir;
+    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.glb", "needs --env", dir);
+}
+
+TEST(bad_input, environment_with_a_nan_texel) {
+    temp_dir dir;
+    image env(8, 4, 3);
+    env.at(5, 2, 1) = NAN;
+    write_exr(dir.file("nan.exr"), {{"", &env}});
+    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.glb --env " + dir.file("nan.exr"),
+                         dir.file("nan.exr") + ": texel (5, 2) channel G is NaN", dir);
+}
+
+TEST(bad_input, garbage_glb) {
+    temp_dir dir;
+    std::ofstream(dir.file("bad.glb")) << "garbage";
+    expect_clean_failure("render " + dir.file("bad.glb") + " --env " + std::string(IBLAB_SCENES) + "/env/courtyard.exr",
+                         dir.file("bad.glb"), dir);
+}
+
+TEST(bad_input, unknown_layer) {
+    temp_dir dir;
+    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.json --aov albedo,shadows", "unknown layer 'shadows'", dir);
+}
+
+TEST(cli, render_writes_image_json_and_preview) {
+    temp_dir dir;
+    run_result r = run_iblab("render " + std::string(IBLAB_SCENES) + "/default.json --spp 2 --width 32 --height 24 -q --aov ao,depth -o " +
+                                 dir.file("r.exr"),
+                             dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    ASSERT_TRUE(fs::exists(dir.file("r.png")));
+    image exr = read_image(dir.file("r.exr"));
+    EXPECT_EQ(exr.channels, 5);  // R, G, B, ao.Y, depth.Y
+    std::ifstream in(dir.file("r.exr.json"));
+    json info = json::parse(in);
+    EXPECT_EQ(info["spp"], 2);
+    EXPECT_GT(info["rays_per_second"].get<double>(), 0);
+    for (const char* key : {"scene", "options", "seed", "seconds", "rays", "version"}) EXPECT_TRUE(info.contains(key)) << key;
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()), 4);  // + stderr.txt: no temp files
+}
+
+}  // namespace
+}  // namespace iblab
