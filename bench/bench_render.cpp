@@ -29,7 +29,7 @@ struct fixture {
 
     fixture() {
         scene_request request;
-        request.path = std::string(IBLAB_SCENES) + "/default.json";
+        request.path = getenv("BENCH_SCENE") ? getenv("BENCH_SCENE") : std::string(IBLAB_SCENES) + "/default.json";
         request.width = 320;
         request.height = 240;
         s = load_scene(request);
@@ -57,43 +57,43 @@ fixture& data() {
     return f;
 }
 
-void path_tracer(benchmark::State& state) {
-    fixture& f = data();
-    uint64_t rays = 0;
-    double seconds = 0;
-    for (auto _ : state) {
-        render_result r = render(f.s, *f.accel, f.options);
-        rays += r.rays;
-        seconds += r.seconds - r.setup_seconds;  // the passes: shading on top of traversal
-    }
-    double rate = double(rays) / seconds;
-    f.path_rates.push_back(rate);
-    state.counters["rays_per_second"] = rate;
+double render_seconds(fixture& f, uint64_t& rays) {
+    render_result r = render(f.s, *f.accel, f.options);
+    rays += r.rays;
+    return r.seconds - r.setup_seconds;  // the passes: shading on top of traversal
 }
 
-void bare_traversal(benchmark::State& state) {
-    fixture& f = data();
-    uint64_t rays = 0;
-    double seconds = 0;
-    for (auto _ : state) {
-        auto start = std::chrono::steady_clock::now();
-        size_t hits = 0;
-        tbb::enumerable_thread_specific<size_t> per_thread(0);
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, f.rays.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
-            for (size_t i = range.begin(); i != range.end(); ++i) per_thread.local() += f.accel->replay(f.rays[i]);
-        });
-        for (size_t h : per_thread) hits += h;
-        benchmark::DoNotOptimize(hits);
-        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        rays += f.ray_count;
-    }
-    double rate = double(rays) / seconds;
-    f.bare_rates.push_back(rate);
-    state.counters["rays_per_second"] = rate;
+double replay_seconds(fixture& f) {
+    auto start = std::chrono::steady_clock::now();
+    tbb::enumerable_thread_specific<size_t> hits(0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, f.rays.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t i = range.begin(); i != range.end(); ++i) hits.local() += f.accel->replay(f.rays[i]);
+    });
+    size_t total = 0;
+    for (size_t h : hits) total += h;
+    benchmark::DoNotOptimize(total);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-BENCHMARK(path_tracer)->Unit(benchmark::kMillisecond)->Iterations(3)->Repetitions(5)->UseRealTime();
-BENCHMARK(bare_traversal)->Unit(benchmark::kMillisecond)->Iterations(3)->Repetitions(5)->UseRealTime();
+// Each iteration renders, then replays the same rays at once: on a noisy machine the two
+// see the same conditions, and their ratio is what the goal is about.
+void path_tracer_vs_bare_traversal(benchmark::State& state) {
+    fixture& f = data();
+    uint64_t rays = 0;
+    double path = 0, bare = 0;
+    for (auto _ : state) {
+        path += render_seconds(f, rays);
+        bare += replay_seconds(f);
+    }
+    double n = double(state.iterations());
+    f.path_rates.push_back(double(rays) / path);
+    f.bare_rates.push_back(double(f.ray_count) * n / bare);
+    state.counters["path_Mrays_per_s"] = f.path_rates.back() * 1e-6;
+    state.counters["bare_Mrays_per_s"] = f.bare_rates.back() * 1e-6;
+    state.counters["ratio"] = f.path_rates.back() / f.bare_rates.back();
+}
+
+BENCHMARK(path_tracer_vs_bare_traversal)->Unit(benchmark::kMillisecond)->Iterations(2)->Repetitions(9)->UseRealTime();
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -107,14 +107,16 @@ int main(int argc, char** argv) {
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     fixture& f = data();
-    double path = median(f.path_rates), bare = median(f.bare_rates);
-    if (path > 0 && bare > 0) {
-        fmt::print("\ndefault scene, 320x240, {} spp, {} rays per render ({} triangles in {} meshes)\n", f.options.spp,
-                   f.ray_count, [&] { size_t n = 0; for (auto& m : f.s.meshes) n += m.triangles.size(); return n; }(),
-                   f.s.meshes.size());
-        fmt::print("path tracer     {:8.3f} Mrays/s (median of {})\n", path * 1e-6, f.path_rates.size());
-        fmt::print("bare traversal  {:8.3f} Mrays/s (median of {})\n", bare * 1e-6, f.bare_rates.size());
-        fmt::print("ratio           {:8.3f} (goal: at least 0.60)\n", path / bare);
+    std::vector<double> ratios;
+    for (size_t i = 0; i < f.path_rates.size(); ++i) ratios.push_back(f.path_rates[i] / f.bare_rates[i]);
+    if (!ratios.empty()) {
+        size_t triangles = 0;
+        for (const mesh& m : f.s.meshes) triangles += m.triangles.size();
+        fmt::print("\ndefault scene, {}x{}, {} spp: {} rays per render, {} triangles\n", f.s.film.width, f.s.film.height,
+                   f.options.spp, f.ray_count, triangles);
+        fmt::print("path tracer     {:8.3f} Mrays/s (median of {})\n", median(f.path_rates) * 1e-6, ratios.size());
+        fmt::print("bare traversal  {:8.3f} Mrays/s (median of {})\n", median(f.bare_rates) * 1e-6, ratios.size());
+        fmt::print("ratio           {:8.3f} (median of the per-repetition ratios; goal: at least 0.60)\n", median(ratios));
     }
     return 0;
 }

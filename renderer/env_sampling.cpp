@@ -16,15 +16,27 @@ std::vector<double> texel_weights(const envmap& env) {
 env_sampler::env_sampler(const envmap& env) : env_(&env) {
     alias_table table(texel_weights(env));
     total_ = table.total();
-    entries_.resize(table.slot_count());
-    for (size_t k = 0; k < entries_.size(); ++k) {
-        bool texel = k < size_t(env.texel_count());
-        entries_[k] = {texel ? env.texels[k] : vec3(0), texel ? table.probability(int(k)) : 0.0f,
-                       table.threshold(k), table.alias(k)};
-    }
-    if (env.layout == env_layout::latlong)
+    texels_.resize(size_t(env.texel_count()));
+    for (size_t i = 0; i < texels_.size(); ++i) texels_[i] = {env.texels[i], table.probability(int(i))};
+    slots_.resize(table.slot_count());
+    for (size_t k = 0; k < slots_.size(); ++k) slots_[k] = {table.threshold(k), table.alias(k)};
+    if (env.layout == env_layout::latlong) {
         for (int row = 0; row < env.height; ++row)
             row_solid_angle_.push_back(float(texel_solid_angle(env, row * env.width)));
+        for (int row = 0; row <= env.height; ++row)
+            row_cos_theta_.push_back(std::cos(pi * float(row) / float(env.height)));
+    }
+}
+
+std::optional<vec3> env_sampler::point_in_texel(int texel, vec2 u) const {
+    if (env_->layout != env_layout::latlong) return texel_point_direction(*env_, texel, u);
+    // texel_point_direction's lat-long case, with the rows' cosines from a table
+    int w = env_->width, row = texel / w;
+    float phi = float(2 * double(pi) * ((double(texel % w) + double(u.x)) / w - 0.5));
+    float cos0 = row_cos_theta_[size_t(row)], cos1 = row_cos_theta_[size_t(row) + 1];
+    float cos_theta = std::clamp(cos0 + (cos1 - cos0) * u.y, -1.0f, 1.0f);
+    float sin_theta = std::sqrt(std::max(0.0f, 1 - cos_theta * cos_theta));
+    return vec3{sin_theta * std::cos(phi), cos_theta, sin_theta * std::sin(phi)};
 }
 
 float env_sampler::jacobian(int texel, vec3 map_dir) const {
@@ -34,14 +46,31 @@ float env_sampler::jacobian(int texel, vec3 map_dir) const {
 
 std::optional<env_sampler::sample_result> env_sampler::sample(vec2 u_texel, vec2 u_point) const {
     if (empty()) return std::nullopt;
-    const texel_entry* e = &entries_[slot(u_texel)];
-    if (!(u_texel.y < e->threshold)) e = &entries_[e->alias];
-    int texel = int(e - entries_.data());
-    std::optional<vec3> map_dir = texel_point_direction(*env_, texel, u_point);
-    if (!map_dir) return std::nullopt;
+    size_t k = slot(u_texel);
+    int texel = int(u_texel.y < slots_[k].threshold ? k : slots_[k].alias);
+    const texel_entry& e = texels_[size_t(texel)];
+    if (!(e.probability > 0)) return std::nullopt;
+    // The direction must look up its own texel, through the same rotation and mapping as
+    // lookup(): a point within round-off of the texel's edge (about 5e-5 of the samples of a
+    // 1024 x 512 map) is redone by texel_point_direction, which pulls it inside, and then, for
+    // a rotated map, pulled a thousandth of the texel further in.
+    auto round_trip = [&](std::optional<vec3> map_dir) -> std::optional<vec3> {
+        if (!map_dir) return std::nullopt;
+        vec3 wi = world_from_map(*env_, *map_dir);
+        if (texel_index(*env_, map_from_world(*env_, wi)) != texel) return std::nullopt;
+        return wi;
+    };
+    std::optional<vec3> map_dir = point_in_texel(texel, u_point);
+    std::optional<vec3> wi = round_trip(map_dir);
+    if (!wi) wi = round_trip(map_dir = texel_point_direction(*env_, texel, u_point));
+    if (!wi && env_->rotation_deg != 0) {
+        vec2 inner{u_point.x + (0.5f - u_point.x) * 0x1p-10f, u_point.y + (0.5f - u_point.y) * 0x1p-10f};
+        wi = round_trip(map_dir = texel_point_direction(*env_, texel, inner));
+    }
+    if (!wi) return std::nullopt;
     float density = jacobian(texel, *map_dir);
-    if (!(density > 0) || !(e->probability > 0)) return std::nullopt;
-    return sample_result{world_from_map(*env_, *map_dir), e->radiance, e->probability / density};
+    if (!(density > 0)) return std::nullopt;
+    return sample_result{*wi, e.radiance, e.probability / density};
 }
 
 float env_sampler::pdf(vec3 world_dir) const { return lookup(world_dir).pdf; }
@@ -49,12 +78,9 @@ float env_sampler::pdf(vec3 world_dir) const { return lookup(world_dir).pdf; }
 env_sampler::lookup_result env_sampler::lookup(vec3 world_dir) const {
     vec3 map_dir = map_from_world(*env_, world_dir);
     int texel = texel_index(*env_, map_dir);
-    const texel_entry& e = entries_[size_t(texel)];
+    const texel_entry& e = texels_[size_t(texel)];
     return {e.radiance, e.probability > 0 ? e.probability / jacobian(texel, map_dir) : 0};
 }
 
-void env_sampler::prefetch_lookup(vec3 world_dir) const {
-    __builtin_prefetch(&entries_[size_t(texel_index(*env_, map_from_world(*env_, world_dir)))]);
-}
 
 }  // namespace iblab

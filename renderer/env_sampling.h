@@ -37,27 +37,34 @@ public:
 
     /// Starts loading what sample(u_texel, ...) will read, so that a caller can overlap the
     /// memory latency of a large map with ray traversal.
-    void prefetch_sample(vec2 u_texel) const { __builtin_prefetch(&entries_[slot(u_texel)]); }
-    void prefetch_lookup(vec3 world_dir) const;
+    void prefetch_sample(vec2 u_texel) const {
+        size_t k = slot(u_texel);
+        __builtin_prefetch(&slots_[k]);
+        if (k < texels_.size()) __builtin_prefetch(&texels_[k]);
+    }
 
 private:
     float jacobian(int texel, vec3 map_dir) const;
-    size_t slot(vec2 u_texel) const { return size_t(u_texel.x * float(entries_.size())); }
+    std::optional<vec3> point_in_texel(int texel, vec2 u) const;
+    size_t slot(vec2 u_texel) const { return size_t(u_texel.x * float(slots_.size())); }
 
-    // One cache line per texel: its radiance and probability, and its alias-table slot
-    // (alias_table's layout, merged so that a sample usually touches a single line).
-    struct alignas(32) texel_entry {
+    // A texel's radiance and probability side by side, so that a lookup reads 16 bytes; the
+    // alias table's slots (alias_table's own layout) in a table of their own.
+    struct texel_entry {
         vec3 radiance;
         float probability;
-        float threshold;
+    };
+    struct slot_entry {
+        float threshold;  // slot k keeps texel k if u.y < threshold, else goes to alias
         uint32_t alias;
     };
 
     const envmap* env_;
     double total_ = 0;
-    std::vector<texel_entry, huge_page_allocator<texel_entry>> entries_;  // power-of-two count;
-                                                                          // padding slots have no texel
-    std::vector<float> row_solid_angle_;  // lat-long only: every texel of a row has the same
+    std::vector<texel_entry, huge_page_allocator<texel_entry>> texels_;
+    std::vector<slot_entry, huge_page_allocator<slot_entry>> slots_;  // a power-of-two count
+    // lat-long only: every texel of a row has the same solid angle; the rows' bounding cos(theta)
+    std::vector<float> row_solid_angle_, row_cos_theta_;
 };
 
 }  // namespace iblab

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <numbers>
 
 #include "renderer/error.h"
 #include "renderer/image.h"
@@ -22,17 +23,16 @@ void append_texels(const image& img, const std::string& file, int x0, int y0, in
     for (int y = y0; y < y0 + h; ++y)
         for (int x = x0; x < x0 + w; ++x) {
             vec3 texel;
+            bool clamped = false;
             for (int c = 0; c < 3; ++c) {
                 float value = img.at(x, y, std::min(c, img.channels == 2 ? 0 : img.channels - 1));
                 if (!std::isfinite(value))
                     throw error(file, fmt::format("texel ({}, {}) channel {} is {}", x, y, "RGB"[c],
                                                   std::isnan(value) ? "NaN" : "Inf"));
-                if (value < 0) {
-                    value = 0;
-                    ++env.clamped_texels;
-                }
-                texel[c] = value;
+                clamped |= value < 0;
+                texel[c] = std::max(value, 0.0f);
             }
+            env.clamped_texels += clamped;
             env.texels.push_back(texel);
         }
 }
@@ -77,9 +77,46 @@ int to_cell(float coordinate01, int n) { return std::clamp(int(coordinate01 * fl
 // Area of a face-plane rectangle [0, x] x [0, y] projected onto the sphere (signed).
 double cube_area(double x, double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1)); }
 
-// d(solid angle)/d(area in the angular map's (a, b) plane) at polar angle theta from +Z.
-float angular_density(float theta) {
-    return theta > 1e-6f ? pi * pi * std::sin(theta) / theta : pi * pi;
+// d(solid angle)/d(area in the angular map's (a, b) plane) at a unit direction d, at polar
+// angle theta from +Z: pi^2 sin(theta) / theta. sin(theta) is d's distance from the z axis and
+// theta its atan2 with d.z: acos(d.z) gives float pi (a hair above pi, with a negative sine)
+// for every d within 3e-4 rad of -Z. The floor keeps the density at -Z itself above zero.
+float angular_density(vec3 d) {
+    float r = std::sqrt(d.x * d.x + d.y * d.y), theta = std::atan2(r, d.z);
+    return theta > 1e-6f ? pi * pi * std::max(r, 1e-7f) / theta : pi * pi;
+}
+
+// Point u of a texel's square as a direction (empty outside an angular map's disk). In double:
+// a float column or row index, or a float cos(theta) near a pole, leaves too few bits for where
+// in the texel the point is.
+std::optional<vec3> point_direction(const envmap& env, int texel, vec2 u) {
+    constexpr double pi_d = std::numbers::pi;
+    int w = env.width, h = env.height;
+    int i = texel % w, j = (texel / w) % h;
+    double col = i + double(u.x), row = j + double(u.y);
+    switch (env.layout) {
+        case env_layout::latlong: {
+            // Uniform in phi and in cos(theta) within the texel: uniform in solid angle.
+            double phi = 2 * pi_d * (col / w - 0.5);
+            double cos0 = std::cos(pi_d * j / h), cos1 = std::cos(pi_d * (j + 1) / h);
+            double cos_theta = std::clamp(cos0 + (cos1 - cos0) * double(u.y), -1.0, 1.0);
+            double sin_theta = std::sqrt(std::max(0.0, 1 - cos_theta * cos_theta));
+            return vec3{float(sin_theta * std::cos(phi)), float(cos_theta),
+                        float(sin_theta * std::sin(phi))};
+        }
+        case env_layout::cube:
+            return normalize(
+                cube_direction(texel / (w * h), float(2 * col / w - 1), float(2 * row / h - 1)));
+        case env_layout::angular: {
+            double a = 2 * col / w - 1, b = 1 - 2 * row / h;
+            double rho = std::sqrt(a * a + b * b);
+            if (rho > 1) return std::nullopt;
+            if (rho == 0) return vec3{0, 0, 1};
+            double theta = pi_d * rho, s = std::sin(theta) / rho;
+            return vec3{float(a * s), float(b * s), float(std::cos(theta))};
+        }
+    }
+    return std::nullopt;
 }
 
 }  // namespace
@@ -135,7 +172,10 @@ envmap load_envmap(const std::string& path, const std::string& format, float int
     }
     for (vec3& texel : env.texels) texel *= intensity;
     if (env.clamped_texels > 0)
-        warn(fmt::format("{}: {} negative texel values clamped to zero", path, env.clamped_texels));
+        warn(fmt::format("{}: {} texels with negative values clamped to zero", path, env.clamped_texels));
+    if (env.texels.size() > max_env_texels)
+        throw error(path, fmt::format("{} texels is more than the {} that environment sampling supports; "
+                                      "downsample the map", env.texels.size(), max_env_texels));
     return env;
 }
 
@@ -200,7 +240,7 @@ double texel_solid_angle(const envmap& env, int texel) {
             double sum = 0;
             for (int j = 0; j < n; ++j)
                 for (int i = 0; i < n; ++i) {
-                    auto d = texel_point_direction(env, texel, {(i + 0.5f) / n, (j + 0.5f) / n});
+                    auto d = point_direction(env, texel, {(i + 0.5f) / n, (j + 0.5f) / n});
                     if (d) sum += double(texel_jacobian(env, texel, *d));
                 }
             return sum / (n * n);
@@ -210,30 +250,18 @@ double texel_solid_angle(const envmap& env, int texel) {
 }
 
 std::optional<vec3> texel_point_direction(const envmap& env, int texel, vec2 u) {
-    int w = env.width, h = env.height;
-    float col = float(texel % w) + u.x, row = float((texel / w) % h) + u.y;
-    switch (env.layout) {
-        case env_layout::latlong: {
-            // Uniform in phi and in cos(theta) within the texel: uniform in solid angle.
-            float phi = 2 * pi * (col / float(w) - 0.5f);
-            float cos0 = std::cos(pi * float(texel / w) / float(h));
-            float cos1 = std::cos(pi * float(texel / w + 1) / float(h));
-            float cos_theta = std::clamp(cos0 + (cos1 - cos0) * u.y, -1.0f, 1.0f);
-            float sin_theta = std::sqrt(std::max(0.0f, 1 - cos_theta * cos_theta));
-            return vec3{sin_theta * std::cos(phi), cos_theta, sin_theta * std::sin(phi)};
-        }
-        case env_layout::cube:
-            return normalize(cube_direction(texel / (w * h), 2 * col / float(w) - 1, 2 * row / float(h) - 1));
-        case env_layout::angular: {
-            float a = 2 * col / float(w) - 1, b = 1 - 2 * row / float(h);
-            float rho = std::sqrt(a * a + b * b);
-            if (rho > 1) return std::nullopt;
-            if (rho == 0) return vec3{0, 0, 1};
-            float theta = pi * rho, s = std::sin(theta) / rho;
-            return vec3{a * s, b * s, std::cos(theta)};
-        }
+    // A float direction within round-off of the texel's edge (about 1e-7 of the circle, far
+    // more near the lat-long poles, where acos magnifies it) may look up the neighbour: a
+    // sample would then carry this texel's radiance and pdf in a direction whose lookup gives
+    // another's. Pull such a point towards the texel's centre until it maps back; that moves
+    // only points a hair from the edge, by a hair.
+    std::optional<vec3> d = point_direction(env, texel, u);
+    for (int attempt = 0; d && texel_index(env, *d) != texel && attempt <= 16; ++attempt) {
+        float pull = std::ldexp(1.0f, attempt - 16);  // 2^-16 of the way, doubling, up to all of it
+        u = {u.x + (0.5f - u.x) * pull, u.y + (0.5f - u.y) * pull};
+        d = point_direction(env, texel, u);
     }
-    return std::nullopt;
+    return d;
 }
 
 float texel_jacobian(const envmap& env, int texel, vec3 d) {
@@ -246,7 +274,7 @@ float texel_jacobian(const envmap& env, int texel, vec3 d) {
             return 4.0f / float(w * h) / (r2 * std::sqrt(r2));
         }
         case env_layout::angular:
-            return 4.0f / float(w * h) * angular_density(std::acos(std::clamp(d.z, -1.0f, 1.0f)));
+            return 4.0f / float(w * h) * angular_density(d);
     }
     return 0;
 }

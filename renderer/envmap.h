@@ -19,10 +19,14 @@ struct envmap {
     std::vector<vec3> texels;   // row-major; a cube map holds +X -X +Y -Y +Z -Z one after another
     float rotation_deg = 0;     // about +Y, counter-clockwise seen from above
     std::string file;
-    int clamped_texels = 0;  // negative texels set to zero when loading
+    int clamped_texels = 0;  // texels with a negative channel, set to zero when loading
 
     int texel_count() const { return int(texels.size()); }
 };
+
+/// The most texels a map may have: its sampling table picks one with a 24-bit uniform float
+/// (8192 x 2048, or 4096 x 4096).
+inline constexpr size_t max_env_texels = size_t(1) << 24;
 
 /// Loads a map; `format` is auto, latlong, cube or angular. A cube map is a horizontal cross
 /// (4:3) or six files `*_px *_nx *_py *_ny *_pz *_nz` (name the `_px` one). Radiance is scaled

@@ -194,7 +194,6 @@ sample_result trace_sample(const render_context& ctx, const trace_options& optio
         after_delta = bs->delta;
         last_pdf = bs->pdf;
         r = spawn_ray(s.p, s.ng, bs->wi);
-        if (!after_delta) ctx.env.prefetch_lookup(r.direction);  // for the MIS weight if it escapes
 
         if (options.integrator == integrator_type::path && bounce >= 3) {
             // Russian roulette, weighted by the survival probability.

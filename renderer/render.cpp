@@ -103,6 +103,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
     trace.ao = wants(aov_kind::ao);
     trace.irradiance = wants(aov_kind::irradiance);
     trace.visible_irradiance = wants(aov_kind::visible_irradiance);
+    const float tan_half_fov = std::tan(s.camera.yfov / 2);
     const bool first_hit_layers = trace.ao || trace.irradiance || trace.visible_irradiance;
 
     accumulator acc{width, height, std::vector<double>(pixels * 3), std::vector<double>(pixels * 3), {}};
@@ -119,6 +120,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
 
     const int tiles_x = (width + tile_size - 1) / tile_size, tiles_y = (height + tile_size - 1) / tile_size;
     auto render_pass = [&](uint32_t pass) {
+        const double inv_n = 1.0 / (double(pass) + 1);
         tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& range) {
             counters& count = per_thread.local();
             for (int tile = range.begin(); tile != range.end(); ++tile) {
@@ -128,7 +130,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
                         size_t p = size_t(y) * width + x;
                         sampler beauty = pixel_sampler(options.seed, x, y, width, pass);
                         vec2 film_point = film_sample(beauty, x, y);
-                        ray r{s.camera.position, camera_direction(s.camera, s.film, film_point.x, film_point.y)};
+                        ray r{s.camera.position, camera_direction(s.camera, s.film, film_point.x, film_point.y, tan_half_fov)};
                         sample_result sample;
                         if (first_hit_layers) {
                             sampler aov = pixel_sampler(hash(options.seed, aov_stream), x, y, width, pass);
@@ -142,11 +144,10 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
                             ++count.nonfinite;
                             L = vec3(0);
                         }
-                        double n = double(pass) + 1;
-                        for (int c = 0; c < 3; ++c) {
+                        for (int c = 0; c < 3; ++c) {  // Welford's running mean and M2
                             double& mean = acc.mean[p * 3 + size_t(c)];
                             double delta = double(L[c]) - mean;
-                            mean += delta / n;
+                            mean += delta * inv_n;
                             acc.m2[p * 3 + size_t(c)] += delta * (double(L[c]) - mean);
                         }
                         const first_hit& f = sample.first;

@@ -49,7 +49,7 @@ public:
     vec2 next2d();
     float next1d() { return next2d().x; }
 
-    static constexpr int stratified_draws = 6;
+    static constexpr int stratified_draws = 3;
 
 private:
     uint64_t pixel_seed_;
