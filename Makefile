@@ -5,16 +5,20 @@ BUILD   := build
 JOBS    := $(shell nproc)
 PACKAGES := cmake g++ make pkg-config libembree-dev libopenimageio-dev libopenexr-dev \
             libtinygltf-dev libceres-dev libtbb-dev libgtest-dev libbenchmark-dev \
-            libcli11-dev nlohmann-json3-dev libfmt-dev python3-matplotlib
+            libcli11-dev nlohmann-json3-dev libfmt-dev python3-matplotlib clang-format
 
-.PHONY: demo test build deps bench clean
+.PHONY: demo test build deps bench format-check clean
 
 demo: build
 	$(BUILD)/iblab render scenes/default.json --spp 64 -o out/default.exr
 	@echo "wrote out/default.exr, out/default.exr.json and the preview out/default.png"
 
-test: build
+test: build format-check
 	cd $(BUILD) && ctest --output-on-failure --timeout 600
+
+# The code keeps the checked-in .clang-format.
+format-check: deps
+	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h' 2>/dev/null || find renderer cli tests bench -name '*.cpp' -o -name '*.h')
 
 bench: build
 	$(BUILD)/bench_render

@@ -29,7 +29,8 @@ struct fixture {
 
     fixture() {
         scene_request request;
-        request.path = getenv("BENCH_SCENE") ? getenv("BENCH_SCENE") : std::string(IBLAB_SCENES) + "/default.json";
+        request.path =
+            getenv("BENCH_SCENE") ? getenv("BENCH_SCENE") : std::string(IBLAB_SCENES) + "/default.json";
         request.width = 320;
         request.height = 240;
         s = load_scene(request);
@@ -66,9 +67,11 @@ double render_seconds(fixture& f, uint64_t& rays) {
 double replay_seconds(fixture& f) {
     auto start = std::chrono::steady_clock::now();
     tbb::enumerable_thread_specific<size_t> hits(0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, f.rays.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t i = range.begin(); i != range.end(); ++i) hits.local() += f.accel->replay(f.rays[i]);
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, f.rays.size(), 1),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                          for (size_t i = range.begin(); i != range.end(); ++i)
+                              hits.local() += f.accel->replay(f.rays[i]);
+                      });
     size_t total = 0;
     for (size_t h : hits) total += h;
     benchmark::DoNotOptimize(total);
@@ -93,7 +96,11 @@ void path_tracer_vs_bare_traversal(benchmark::State& state) {
     state.counters["ratio"] = f.path_rates.back() / f.bare_rates.back();
 }
 
-BENCHMARK(path_tracer_vs_bare_traversal)->Unit(benchmark::kMillisecond)->Iterations(2)->Repetitions(9)->UseRealTime();
+BENCHMARK(path_tracer_vs_bare_traversal)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->Repetitions(9)
+    ->UseRealTime();
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -112,11 +119,14 @@ int main(int argc, char** argv) {
     if (!ratios.empty()) {
         size_t triangles = 0;
         for (const mesh& m : f.s.meshes) triangles += m.triangles.size();
-        fmt::print("\ndefault scene, {}x{}, {} spp: {} rays per render, {} triangles\n", f.s.film.width, f.s.film.height,
-                   f.options.spp, f.ray_count, triangles);
-        fmt::print("path tracer     {:8.3f} Mrays/s (median of {})\n", median(f.path_rates) * 1e-6, ratios.size());
-        fmt::print("bare traversal  {:8.3f} Mrays/s (median of {})\n", median(f.bare_rates) * 1e-6, ratios.size());
-        fmt::print("ratio           {:8.3f} (median of the per-repetition ratios; goal: at least 0.60)\n", median(ratios));
+        fmt::print("\ndefault scene, {}x{}, {} spp: {} rays per render, {} triangles\n", f.s.film.width,
+                   f.s.film.height, f.options.spp, f.ray_count, triangles);
+        fmt::print("path tracer     {:8.3f} Mrays/s (median of {})\n", median(f.path_rates) * 1e-6,
+                   ratios.size());
+        fmt::print("bare traversal  {:8.3f} Mrays/s (median of {})\n", median(f.bare_rates) * 1e-6,
+                   ratios.size());
+        fmt::print("ratio           {:8.3f} (median of the per-repetition ratios; goal: at least 0.60)\n",
+                   median(ratios));
     }
     return 0;
 }

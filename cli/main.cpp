@@ -1,6 +1,7 @@
 // The one `iblab` command: parses arguments and calls the library's command functions.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+
+#include <CLI/CLI.hpp>
 
 #include "renderer/error.h"
 #include "renderer/render_command.h"
@@ -10,23 +11,36 @@ namespace {
 
 void add_render(CLI::App& app, iblab::render_command_options& o, std::string& integrator, std::string& aovs) {
     CLI::App* render = app.add_subcommand("render", "Render the ground truth of a scene");
-    render->add_option("scene", o.scene.path, "Scene card (.json) or glTF (.gltf/.glb, with --env)")->required();
-    render->add_option("--env", o.scene.env_file, "Environment map (required with a glTF; overrides the card's)");
+    render->add_option("scene", o.scene.path, "Scene card (.json) or glTF (.gltf/.glb, with --env)")
+        ->required();
+    render->add_option("--env", o.scene.env_file,
+                       "Environment map (required with a glTF; overrides the card's)");
     render->add_option("-o,--output", o.output, "Output EXR; also writes OUTPUT.json and a .png preview")
         ->capture_default_str();
-    render->add_option("--spp", o.render.spp, "Samples per pixel")->check(CLI::PositiveNumber)->capture_default_str();
-    render->add_option("--time", o.render.time_budget, "Time budget in seconds (whole passes)")->check(CLI::PositiveNumber);
-    render->add_option("--threads", o.render.threads, "Worker threads (default: every core)")->check(CLI::NonNegativeNumber);
-    render->add_option("--integrator", integrator, "path (global illumination) or direct (no interreflection)")
-        ->check(CLI::IsMember({"path", "direct"}))->capture_default_str();
+    render->add_option("--spp", o.render.spp, "Samples per pixel")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    render->add_option("--time", o.render.time_budget, "Time budget in seconds (whole passes)")
+        ->check(CLI::PositiveNumber);
+    render->add_option("--threads", o.render.threads, "Worker threads (default: every core)")
+        ->check(CLI::NonNegativeNumber);
+    render
+        ->add_option("--integrator", integrator, "path (global illumination) or direct (no interreflection)")
+        ->check(CLI::IsMember({"path", "direct"}))
+        ->capture_default_str();
     render->add_option("--max-depth", o.render.max_depth, "Most scattering events per path")
-        ->check(CLI::NonNegativeNumber)->capture_default_str();
-    render->add_option("--aov", aovs, "Extra layers: albedo,normal,depth,ao,irradiance,visible_irradiance,variance");
-    render->add_option("--ao-distance", o.render.ao_distance, "Max distance of the AO rays (default: infinite)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    render->add_option("--aov", aovs,
+                       "Extra layers: albedo,normal,depth,ao,irradiance,visible_irradiance,variance");
+    render
+        ->add_option("--ao-distance", o.render.ao_distance, "Max distance of the AO rays (default: infinite)")
         ->check(CLI::PositiveNumber);
     render->add_option("--seed", o.render.seed, "Seed of the sample streams")->capture_default_str();
-    render->add_option("--width", o.scene.width, "Film width (overrides the card)")->check(CLI::PositiveNumber);
-    render->add_option("--height", o.scene.height, "Film height (overrides the card)")->check(CLI::PositiveNumber);
+    render->add_option("--width", o.scene.width, "Film width (overrides the card)")
+        ->check(CLI::PositiveNumber);
+    render->add_option("--height", o.scene.height, "Film height (overrides the card)")
+        ->check(CLI::PositiveNumber);
     render->add_flag("-q,--quiet", o.render.quiet, "No progress line");
 }
 

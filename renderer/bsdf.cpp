@@ -7,7 +7,9 @@ namespace iblab {
 
 namespace {
 
-bool same_side(vec3 a, vec3 b, vec3 n) { return dot(a, n) * dot(b, n) > 0; }
+bool same_side(vec3 a, vec3 b, vec3 n) {
+    return dot(a, n) * dot(b, n) > 0;
+}
 
 // GGX reflection in the local frame: f cos_i, and the pdf of visible-normal sampling.
 vec3 ggx_eval(vec3 base_color, float alpha, vec3 wo, vec3 wi) {
@@ -65,7 +67,8 @@ vec3 bsdf_eval(const surface& s, vec3 wo, vec3 wi) {
             return ggx_eval(s.base_color, s.alpha, f.to_local(wo), f.to_local(wi));
         }
         case material_type::mirror:
-        case material_type::dielectric: return vec3(0);
+        case material_type::dielectric:
+            return vec3(0);
     }
     return vec3(0);
 }
@@ -82,7 +85,8 @@ float bsdf_pdf(const surface& s, vec3 wo, vec3 wi) {
             return ggx_pdf(s.alpha, f.to_local(wo), f.to_local(wi));
         }
         case material_type::mirror:
-        case material_type::dielectric: return 0;
+        case material_type::dielectric:
+            return 0;
     }
     return 0;
 }

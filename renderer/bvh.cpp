@@ -56,7 +56,9 @@ struct bvh::impl {
 
 bvh::bvh(const scene& s) : impl_(std::make_unique<impl>()) {
     impl_->device = rtcNewDevice(nullptr);
-    if (!impl_->device) throw error("embree", fmt::format("cannot create a device (error {})", int(rtcGetDeviceError(nullptr))));
+    if (!impl_->device)
+        throw error("embree",
+                    fmt::format("cannot create a device (error {})", int(rtcGetDeviceError(nullptr))));
     rtcSetDeviceErrorFunction(impl_->device, embree_error, nullptr);
     impl_->scene = rtcNewScene(impl_->device);
     rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
@@ -97,11 +99,14 @@ bool bvh::occluded(const ray& r) const {
     return impl_->occluded(r);
 }
 
-void bvh::log_rays_on_this_thread(std::vector<logged_ray>* log) { ray_log = log; }
+void bvh::log_rays_on_this_thread(std::vector<logged_ray>* log) {
+    ray_log = log;
+}
 
 size_t bvh::replay(const std::vector<logged_ray>& rays) const {
     size_t hits = 0;
-    for (const logged_ray& r : rays) hits += r.shadow ? impl_->occluded(r.r) : impl_->intersect(r.r).has_value();
+    for (const logged_ray& r : rays)
+        hits += r.shadow ? impl_->occluded(r.r) : impl_->intersect(r.r).has_value();
     return hits;
 }
 

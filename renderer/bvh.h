@@ -28,7 +28,7 @@ struct logged_ray {
 };
 
 class bvh {
-public:
+  public:
     explicit bvh(const scene& s);
     ~bvh();
     bvh(const bvh&) = delete;
@@ -43,7 +43,7 @@ public:
     /// of hits so that the work cannot be optimized away.
     size_t replay(const std::vector<logged_ray>& rays) const;
 
-private:
+  private:
     struct impl;
     std::unique_ptr<impl> impl_;
 };

@@ -18,6 +18,8 @@ inline float ior_at_wavelength(float ior_d, float abbe, float lambda_nm) {
 }
 
 /// The Abbe number from the extension's `dispersion` value (20 / V); 0 means no dispersion.
-inline float abbe_from_dispersion(float dispersion) { return dispersion > 0 ? 20 / dispersion : 0; }
+inline float abbe_from_dispersion(float dispersion) {
+    return dispersion > 0 ? 20 / dispersion : 0;
+}
 
 }  // namespace iblab

@@ -73,7 +73,9 @@ std::optional<env_sampler::sample_result> env_sampler::sample(vec2 u_texel, vec2
     return sample_result{*wi, e.radiance, e.probability / density};
 }
 
-float env_sampler::pdf(vec3 world_dir) const { return lookup(world_dir).pdf; }
+float env_sampler::pdf(vec3 world_dir) const {
+    return lookup(world_dir).pdf;
+}
 
 env_sampler::lookup_result env_sampler::lookup(vec3 world_dir) const {
     vec3 map_dir = map_from_world(*env_, world_dir);
@@ -81,6 +83,5 @@ env_sampler::lookup_result env_sampler::lookup(vec3 world_dir) const {
     const texel_entry& e = texels_[size_t(texel)];
     return {e.radiance, e.probability > 0 ? e.probability / jacobian(texel, map_dir) : 0};
 }
-
 
 }  // namespace iblab

@@ -14,7 +14,7 @@
 namespace iblab {
 
 class env_sampler {
-public:
+  public:
     explicit env_sampler(const envmap& env);
 
     struct sample_result {
@@ -43,7 +43,7 @@ public:
         if (k < texels_.size()) __builtin_prefetch(&texels_[k]);
     }
 
-private:
+  private:
     float jacobian(int texel, vec3 map_dir) const;
     std::optional<vec3> point_in_texel(int texel, vec2 u) const;
     size_t slot(vec2 u_texel) const { return size_t(u_texel.x * float(slots_.size())); }

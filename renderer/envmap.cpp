@@ -18,8 +18,7 @@ constexpr std::array<const char*, 6> face_suffixes = {"_px", "_nx", "_py", "_ny"
 constexpr std::array<std::array<int, 2>, 6> cross_cells = {{{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}}};
 
 // Copies an image's RGB into texels; NaN/Inf is an error, negative values are clamped.
-void append_texels(const image& img, const std::string& file, int x0, int y0, int w, int h,
-                   envmap& env) {
+void append_texels(const image& img, const std::string& file, int x0, int y0, int w, int h, envmap& env) {
     for (int y = y0; y < y0 + h; ++y)
         for (int x = x0; x < x0 + w; ++x) {
             vec3 texel;
@@ -56,26 +55,35 @@ cube_coords cube_face(vec3 d) {
     float ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
     if (ax >= ay && ax >= az)
         return d.x >= 0 ? cube_coords{0, -d.z / ax, -d.y / ax} : cube_coords{1, d.z / ax, -d.y / ax};
-    if (ay >= az)
-        return d.y >= 0 ? cube_coords{2, d.x / ay, d.z / ay} : cube_coords{3, d.x / ay, -d.z / ay};
+    if (ay >= az) return d.y >= 0 ? cube_coords{2, d.x / ay, d.z / ay} : cube_coords{3, d.x / ay, -d.z / ay};
     return d.z >= 0 ? cube_coords{4, d.x / az, -d.y / az} : cube_coords{5, -d.x / az, -d.y / az};
 }
 
 vec3 cube_direction(int face, float sc, float tc) {
     switch (face) {
-        case 0: return {1, -tc, -sc};
-        case 1: return {-1, -tc, sc};
-        case 2: return {sc, 1, tc};
-        case 3: return {sc, -1, -tc};
-        case 4: return {sc, -tc, 1};
-        default: return {-sc, -tc, -1};
+        case 0:
+            return {1, -tc, -sc};
+        case 1:
+            return {-1, -tc, sc};
+        case 2:
+            return {sc, 1, tc};
+        case 3:
+            return {sc, -1, -tc};
+        case 4:
+            return {sc, -tc, 1};
+        default:
+            return {-sc, -tc, -1};
     }
 }
 
-int to_cell(float coordinate01, int n) { return std::clamp(int(coordinate01 * float(n)), 0, n - 1); }
+int to_cell(float coordinate01, int n) {
+    return std::clamp(int(coordinate01 * float(n)), 0, n - 1);
+}
 
 // Area of a face-plane rectangle [0, x] x [0, y] projected onto the sphere (signed).
-double cube_area(double x, double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1)); }
+double cube_area(double x, double y) {
+    return std::atan2(x * y, std::sqrt(x * x + y * y + 1));
+}
 
 // d(solid angle)/d(area in the angular map's (a, b) plane) at a unit direction d, at polar
 // angle theta from +Z: pi^2 sin(theta) / theta. sin(theta) is d's distance from the z axis and
@@ -101,12 +109,10 @@ std::optional<vec3> point_direction(const envmap& env, int texel, vec2 u) {
             double cos0 = std::cos(pi_d * j / h), cos1 = std::cos(pi_d * (j + 1) / h);
             double cos_theta = std::clamp(cos0 + (cos1 - cos0) * double(u.y), -1.0, 1.0);
             double sin_theta = std::sqrt(std::max(0.0, 1 - cos_theta * cos_theta));
-            return vec3{float(sin_theta * std::cos(phi)), float(cos_theta),
-                        float(sin_theta * std::sin(phi))};
+            return vec3{float(sin_theta * std::cos(phi)), float(cos_theta), float(sin_theta * std::sin(phi))};
         }
         case env_layout::cube:
-            return normalize(
-                cube_direction(texel / (w * h), float(2 * col / w - 1), float(2 * row / h - 1)));
+            return normalize(cube_direction(texel / (w * h), float(2 * col / w - 1), float(2 * row / h - 1)));
         case env_layout::angular: {
             double a = 2 * col / w - 1, b = 1 - 2 * row / h;
             double rho = std::sqrt(a * a + b * b);
@@ -123,15 +129,17 @@ std::optional<vec3> point_direction(const envmap& env, int texel, vec2 u) {
 
 std::string to_string(env_layout layout) {
     switch (layout) {
-        case env_layout::latlong: return "latlong";
-        case env_layout::cube: return "cube";
-        case env_layout::angular: return "angular";
+        case env_layout::latlong:
+            return "latlong";
+        case env_layout::cube:
+            return "cube";
+        case env_layout::angular:
+            return "angular";
     }
     return "?";
 }
 
-envmap load_envmap(const std::string& path, const std::string& format, float intensity,
-                   float rotation_deg) {
+envmap load_envmap(const std::string& path, const std::string& format, float intensity, float rotation_deg) {
     if (format != "auto" && format != "latlong" && format != "cube" && format != "angular")
         throw error(path, "unknown environment format '" + format + "' (auto, latlong, cube, angular)");
     envmap env;
@@ -152,7 +160,7 @@ envmap load_envmap(const std::string& path, const std::string& format, float int
         }
     } else {
         image img = read_image(path);
-        env.layout = format == "auto" ? layout_from_aspect(path, img.width, img.height)
+        env.layout = format == "auto"      ? layout_from_aspect(path, img.width, img.height)
                      : format == "latlong" ? env_layout::latlong
                      : format == "cube"    ? env_layout::cube
                                            : env_layout::angular;
@@ -175,7 +183,8 @@ envmap load_envmap(const std::string& path, const std::string& format, float int
         warn(fmt::format("{}: {} texels with negative values clamped to zero", path, env.clamped_texels));
     if (env.texels.size() > max_env_texels)
         throw error(path, fmt::format("{} texels is more than the {} that environment sampling supports; "
-                                      "downsample the map", env.texels.size(), max_env_texels));
+                                      "downsample the map",
+                                      env.texels.size(), max_env_texels));
     return env;
 }
 
@@ -267,7 +276,8 @@ std::optional<vec3> texel_point_direction(const envmap& env, int texel, vec2 u) 
 float texel_jacobian(const envmap& env, int texel, vec3 d) {
     int w = env.width, h = env.height;
     switch (env.layout) {
-        case env_layout::latlong: return float(texel_solid_angle(env, texel));
+        case env_layout::latlong:
+            return float(texel_solid_angle(env, texel));
         case env_layout::cube: {
             cube_coords c = cube_face(d);
             float r2 = 1 + c.sc * c.sc + c.tc * c.tc;

@@ -14,5 +14,7 @@ void check_failed(const char* condition, const char* file, int line) {
 }  // namespace iblab
 
 namespace iblab {
-void warn(const std::string& message) { fmt::print(stderr, "iblab: warning: {}\n", message); }
+void warn(const std::string& message) {
+    fmt::print(stderr, "iblab: warning: {}\n", message);
+}
 }  // namespace iblab

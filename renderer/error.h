@@ -17,8 +17,7 @@ struct error : std::runtime_error {
 
 }  // namespace iblab
 
-#define IBLAB_CHECK(condition) \
-    ((condition) ? (void)0 : ::iblab::check_failed(#condition, __FILE__, __LINE__))
+#define IBLAB_CHECK(condition) ((condition) ? (void)0 : ::iblab::check_failed(#condition, __FILE__, __LINE__))
 
 namespace iblab {
 /// Prints one warning line on stderr ("iblab: warning: ...").

@@ -9,7 +9,9 @@
 namespace iblab {
 
 /// Mirror direction of wo about n (both pointing away from the surface).
-inline vec3 reflect(vec3 wo, vec3 n) { return 2 * dot(wo, n) * n - wo; }
+inline vec3 reflect(vec3 wo, vec3 n) {
+    return 2 * dot(wo, n) * n - wo;
+}
 
 /// Cosine of the transmitted angle by Snell's law; empty under total internal reflection.
 inline std::optional<float> cos_transmitted(float cos_i, float eta) {

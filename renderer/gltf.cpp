@@ -51,7 +51,8 @@ struct loader {
         if (bv.buffer < 0 || size_t(bv.buffer) >= model.buffers.size())
             fail(fmt::format("{}: buffer view {} has no buffer", what, a.bufferView));
         const tinygltf::Buffer& buffer = model.buffers[size_t(bv.buffer)];
-        size_t element = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) * size_t(components);
+        size_t element =
+            size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) * size_t(components);
         size_t stride = bv.byteStride ? bv.byteStride : element;
         size_t begin = bv.byteOffset + a.byteOffset;
         if (a.count > 0 && (begin + stride * (a.count - 1) + element > bv.byteOffset + bv.byteLength ||
@@ -70,15 +71,20 @@ struct loader {
             float* dst = reinterpret_cast<float*>(&result[i]);
             for (int c = 0; c < n; ++c) {
                 switch (v.component_type) {
-                    case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&dst[c], p + 4 * c, 4); break;
-                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: dst[c] = float(p[c]) / 255.0f; break;
+                    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+                        std::memcpy(&dst[c], p + 4 * c, 4);
+                        break;
+                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                        dst[c] = float(p[c]) / 255.0f;
+                        break;
                     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
                         uint16_t x;
                         std::memcpy(&x, p + 2 * c, 2);
                         dst[c] = float(x) / 65535.0f;
                         break;
                     }
-                    default: fail(fmt::format("{}: unsupported component type {}", what, v.component_type));
+                    default:
+                        fail(fmt::format("{}: unsupported component type {}", what, v.component_type));
                 }
                 if (!std::isfinite(dst[c])) fail(fmt::format("{}: element {} is not finite", what, i));
             }
@@ -92,15 +98,20 @@ struct loader {
         for (size_t i = 0; i < v.count; ++i) {
             const unsigned char* p = v.data + i * v.stride;
             switch (v.component_type) {
-                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: result[i] = p[0]; break;
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                    result[i] = p[0];
+                    break;
                 case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
                     uint16_t x;
                     std::memcpy(&x, p, 2);
                     result[i] = x;
                     break;
                 }
-                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&result[i], p, 4); break;
-                default: fail(fmt::format("indices: unsupported component type {}", v.component_type));
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+                    std::memcpy(&result[i], p, 4);
+                    break;
+                default:
+                    fail(fmt::format("indices: unsupported component type {}", v.component_type));
             }
         }
         return result;
@@ -110,8 +121,8 @@ struct loader {
         return c.size() >= 3 ? vec3{float(c[0]), float(c[1]), float(c[2])} : fallback;
     }
 
-    static double extension_number(const tinygltf::ExtensionMap& ext, const char* name,
-                                   const char* key, double fallback) {
+    static double extension_number(const tinygltf::ExtensionMap& ext, const char* name, const char* key,
+                                   double fallback) {
         auto it = ext.find(name);
         if (it == ext.end() || !it->second.Has(key)) return fallback;
         return it->second.Get(key).GetNumberAsDouble();
@@ -140,8 +151,8 @@ struct loader {
                 float encoded = bytes == 2 ? float(img.image[at] | (img.image[at + 1] << 8)) / 65535.0f
                                            : float(img.image[at]) / 255.0f;
                 // base colour textures are sRGB-encoded
-                tex.texels[i][c] = encoded <= 0.04045f ? encoded / 12.92f
-                                                       : std::pow((encoded + 0.055f) / 1.055f, 2.4f);
+                tex.texels[i][c] =
+                    encoded <= 0.04045f ? encoded / 12.92f : std::pow((encoded + 0.055f) / 1.055f, 2.4f);
             }
         if (t.sampler >= 0 && size_t(t.sampler) < model.samplers.size()) {
             const tinygltf::Sampler& s = model.samplers[size_t(t.sampler)];
@@ -164,8 +175,10 @@ struct loader {
         const auto& pbr = m.pbrMetallicRoughness;
         result.base_color = color3(pbr.baseColorFactor, vec3(1));
         if (pbr.baseColorTexture.index >= 0) {
-            if (pbr.baseColorTexture.texCoord != 0) ignore("base colour textures on TEXCOORD_1+");
-            else result.base_color_texture = load_texture(pbr.baseColorTexture.index);
+            if (pbr.baseColorTexture.texCoord != 0)
+                ignore("base colour textures on TEXCOORD_1+");
+            else
+                result.base_color_texture = load_texture(pbr.baseColorTexture.index);
         }
         if (pbr.metallicRoughnessTexture.index >= 0) ignore("metallicRoughnessTexture");
         if (m.normalTexture.index >= 0) ignore("normalTexture");
@@ -183,9 +196,11 @@ struct loader {
                                value.Get("specularFactor").GetNumberAsDouble() == 0);
             if (!understood) ignore(name);
         }
-        double transmission = extension_number(m.extensions, "KHR_materials_transmission", "transmissionFactor", 0);
+        double transmission =
+            extension_number(m.extensions, "KHR_materials_transmission", "transmissionFactor", 0);
         result.ior = float(extension_number(m.extensions, "KHR_materials_ior", "ior", 1.5));
-        result.abbe = abbe_from_dispersion(float(extension_number(m.extensions, "KHR_materials_dispersion", "dispersion", 0)));
+        result.abbe = abbe_from_dispersion(
+            float(extension_number(m.extensions, "KHR_materials_dispersion", "dispersion", 0)));
         if (transmission > 0) {
             result.type = material_type::dielectric;
             if (result.ior < 1) fail(fmt::format("material '{}': ior {} is below 1", m.name, result.ior));
@@ -250,9 +265,12 @@ struct loader {
         for (size_t i = 0; i < indices.size(); i += 3) {
             for (size_t k = 0; k < 3; ++k)
                 if (indices[i + k] >= m.positions.size())
-                    fail(fmt::format("{}: index {} out of range ({} vertices)", name, indices[i + k], m.positions.size()));
-            if (mirrored) m.triangles.push_back({indices[i], indices[i + 2], indices[i + 1]});
-            else m.triangles.push_back({indices[i], indices[i + 1], indices[i + 2]});
+                    fail(fmt::format("{}: index {} out of range ({} vertices)", name, indices[i + k],
+                                     m.positions.size()));
+            if (mirrored)
+                m.triangles.push_back({indices[i], indices[i + 2], indices[i + 1]});
+            else
+                m.triangles.push_back({indices[i], indices[i + 1], indices[i + 2]});
         }
         if (prim.material >= 0) {
             if (size_t(prim.material) >= model.materials.size()) fail(name + ": material does not exist");
@@ -289,7 +307,8 @@ struct loader {
         auto it = node.extensions.find("KHR_lights_punctual");
         if (it == node.extensions.end() || !it->second.Has("light")) return;
         int index = it->second.Get("light").GetNumberAsInt();
-        if (index < 0 || size_t(index) >= model.lights.size()) fail(fmt::format("light {} does not exist", index));
+        if (index < 0 || size_t(index) >= model.lights.size())
+            fail(fmt::format("light {} does not exist", index));
         const tinygltf::Light& l = model.lights[size_t(index)];
         punctual_light light;
         light.intensity = color3(l.color, vec3(1)) * float(l.intensity);
@@ -308,15 +327,18 @@ struct loader {
     }
 
     void add_node(int index, const mat4& parent, int depth) {
-        if (index < 0 || size_t(index) >= model.nodes.size()) fail(fmt::format("node {} does not exist", index));
+        if (index < 0 || size_t(index) >= model.nodes.size())
+            fail(fmt::format("node {} does not exist", index));
         if (depth > 64) fail("node hierarchy deeper than 64 (a cycle?)");
         const tinygltf::Node& node = model.nodes[size_t(index)];
         mat4 world = parent * local_transform(node);
         if (node.mesh >= 0) {
-            if (size_t(node.mesh) >= model.meshes.size()) fail(fmt::format("mesh {} does not exist", node.mesh));
+            if (size_t(node.mesh) >= model.meshes.size())
+                fail(fmt::format("mesh {} does not exist", node.mesh));
             const tinygltf::Mesh& gm = model.meshes[size_t(node.mesh)];
             for (size_t p = 0; p < gm.primitives.size(); ++p)
-                add_primitive(gm.primitives[p], world, fmt::format("{}[{}]", gm.name.empty() ? node.name : gm.name, p));
+                add_primitive(gm.primitives[p], world,
+                              fmt::format("{}[{}]", gm.name.empty() ? node.name : gm.name, p));
         }
         if (node.skin >= 0) ignore("skins");
         if (node.camera >= 0 && size_t(node.camera) < out.cameras.size()) {
@@ -347,14 +369,16 @@ gltf_content load_gltf(const std::string& path) {
     if (!ok) {
         std::string message = err.empty() ? "cannot load glTF" : err;
         while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
-        for (char& c : message) if (c == '\n') c = ' ';
+        for (char& c : message)
+            if (c == '\n') c = ' ';
         throw error(path, message);
     }
     loader l{path, model, {}, {}, {}};
     for (const tinygltf::Material& m : model.materials) l.out.materials.push_back(l.load_material(m));
     l.out.cameras.resize(model.cameras.size());
     for (size_t i = 0; i < model.cameras.size(); ++i)
-        if (model.cameras[i].type == "perspective") l.out.cameras[i].yfov = float(model.cameras[i].perspective.yfov);
+        if (model.cameras[i].type == "perspective")
+            l.out.cameras[i].yfov = float(model.cameras[i].perspective.yfov);
     if (model.scenes.empty()) throw error(path, "the file has no scene");
     int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
     if (size_t(scene) >= model.scenes.size()) throw error(path, "the default scene does not exist");

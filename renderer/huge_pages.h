@@ -28,7 +28,9 @@ struct huge_page_allocator {
     }
     void deallocate(T* p, size_t) { std::free(p); }
     template <typename U>
-    bool operator==(const huge_page_allocator<U>&) const { return true; }
+    bool operator==(const huge_page_allocator<U>&) const {
+        return true;
+    }
 };
 
 }  // namespace iblab

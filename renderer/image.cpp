@@ -10,8 +10,7 @@ image read_image(const std::string& path) {
     auto input = OIIO::ImageInput::open(path);
     if (!input) throw error(path, "cannot read image (" + OIIO::geterror() + ")");
     const OIIO::ImageSpec& spec = input->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        throw error(path, "image has no pixels");
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw error(path, "image has no pixels");
     image result(spec.width, spec.height, spec.nchannels);
     if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, result.data.data()))
         throw error(path, "cannot decode image (" + input->geterror() + ")");

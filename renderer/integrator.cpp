@@ -81,7 +81,8 @@ void first_hit_estimates(const render_context& ctx, const trace_options& options
     if (ls) {
         float cos_l = dot(ls->wi, n);
         if (cos_l > 0) {
-            vec3 e = ls->radiance * (cos_l * power_heuristic(ls->pdf, cosine_hemisphere_pdf(cos_l)) / ls->pdf);
+            vec3 e =
+                ls->radiance * (cos_l * power_heuristic(ls->pdf, cosine_hemisphere_pdf(cos_l)) / ls->pdf);
             out.irradiance += e;
             if (options.visible_irradiance && dot(ls->wi, ng) > 0) {
                 ++rays;
@@ -94,7 +95,9 @@ void first_hit_estimates(const render_context& ctx, const trace_options& options
 
 }  // namespace
 
-std::string to_string(integrator_type type) { return type == integrator_type::path ? "path" : "direct"; }
+std::string to_string(integrator_type type) {
+    return type == integrator_type::path ? "path" : "direct";
+}
 
 ray spawn_ray(vec3 p, vec3 ng, vec3 dir, float tmax) {
     float offset = 1e-5f * (1 + max_abs_component(p));

@@ -27,8 +27,8 @@ struct trace_options {
 struct first_hit {
     bool hit = false;
     vec3 albedo, normal;
-    float depth = 0;  // distance from the camera centre, metres
-    float ao = 0;     // one cosine-weighted visibility sample
+    float depth = 0;                      // distance from the camera centre, metres
+    float ao = 0;                         // one cosine-weighted visibility sample
     vec3 irradiance, visible_irradiance;  // one-sample MIS estimates of E(n), integral of V L cos
 };
 

@@ -15,13 +15,15 @@ mat4 operator*(const mat4& a, const mat4& b) {
 
 vec3 transform_point(const mat4& a, vec3 p) {
     double out[3];
-    for (int i = 0; i < 3; ++i) out[i] = a(i, 0) * double(p.x) + a(i, 1) * double(p.y) + a(i, 2) * double(p.z) + a(i, 3);
+    for (int i = 0; i < 3; ++i)
+        out[i] = a(i, 0) * double(p.x) + a(i, 1) * double(p.y) + a(i, 2) * double(p.z) + a(i, 3);
     return {float(out[0]), float(out[1]), float(out[2])};
 }
 
 vec3 transform_vector(const mat4& a, vec3 v) {
     double out[3];
-    for (int i = 0; i < 3; ++i) out[i] = a(i, 0) * double(v.x) + a(i, 1) * double(v.y) + a(i, 2) * double(v.z);
+    for (int i = 0; i < 3; ++i)
+        out[i] = a(i, 0) * double(v.x) + a(i, 1) * double(v.y) + a(i, 2) * double(v.z);
     return {float(out[0]), float(out[1]), float(out[2])};
 }
 
@@ -42,7 +44,8 @@ vec3 transform_normal(const mat4& a, vec3 n) {
         }
     double sign = determinant3(a) < 0 ? -1.0 : 1.0;
     double out[3];
-    for (int i = 0; i < 3; ++i) out[i] = sign * (c[i][0] * double(n.x) + c[i][1] * double(n.y) + c[i][2] * double(n.z));
+    for (int i = 0; i < 3; ++i)
+        out[i] = sign * (c[i][0] * double(n.x) + c[i][1] * double(n.y) + c[i][2] * double(n.z));
     return {float(out[0]), float(out[1]), float(out[2])};
 }
 

@@ -24,33 +24,67 @@ struct vec3 {
     constexpr float& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
 };
 
-constexpr vec3 operator+(vec3 a, vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-constexpr vec3 operator-(vec3 a, vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-constexpr vec3 operator-(vec3 a) { return {-a.x, -a.y, -a.z}; }
-constexpr vec3 operator*(vec3 a, vec3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
-constexpr vec3 operator*(vec3 a, float s) { return {a.x * s, a.y * s, a.z * s}; }
-constexpr vec3 operator*(float s, vec3 a) { return a * s; }
-constexpr vec3 operator/(vec3 a, float s) { return a * (1.0f / s); }
-constexpr vec3& operator+=(vec3& a, vec3 b) { return a = a + b; }
-constexpr vec3& operator*=(vec3& a, vec3 b) { return a = a * b; }
-constexpr vec3& operator*=(vec3& a, float s) { return a = a * s; }
+constexpr vec3 operator+(vec3 a, vec3 b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+constexpr vec3 operator-(vec3 a, vec3 b) {
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+constexpr vec3 operator-(vec3 a) {
+    return {-a.x, -a.y, -a.z};
+}
+constexpr vec3 operator*(vec3 a, vec3 b) {
+    return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
+constexpr vec3 operator*(vec3 a, float s) {
+    return {a.x * s, a.y * s, a.z * s};
+}
+constexpr vec3 operator*(float s, vec3 a) {
+    return a * s;
+}
+constexpr vec3 operator/(vec3 a, float s) {
+    return a * (1.0f / s);
+}
+constexpr vec3& operator+=(vec3& a, vec3 b) {
+    return a = a + b;
+}
+constexpr vec3& operator*=(vec3& a, vec3 b) {
+    return a = a * b;
+}
+constexpr vec3& operator*=(vec3& a, float s) {
+    return a = a * s;
+}
 
-constexpr float dot(vec3 a, vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr float dot(vec3 a, vec3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 constexpr vec3 cross(vec3 a, vec3 b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline float length(vec3 a) { return std::sqrt(dot(a, a)); }
-inline vec3 normalize(vec3 a) { return a / length(a); }
-constexpr float max_component(vec3 a) { return std::max(a.x, std::max(a.y, a.z)); }
+inline float length(vec3 a) {
+    return std::sqrt(dot(a, a));
+}
+inline vec3 normalize(vec3 a) {
+    return a / length(a);
+}
+constexpr float max_component(vec3 a) {
+    return std::max(a.x, std::max(a.y, a.z));
+}
 constexpr float max_abs_component(vec3 a) {
     return std::max(std::abs(a.x), std::max(std::abs(a.y), std::abs(a.z)));
 }
-constexpr float average(vec3 a) { return (a.x + a.y + a.z) / 3.0f; }
-constexpr bool is_black(vec3 a) { return a.x == 0 && a.y == 0 && a.z == 0; }
+constexpr float average(vec3 a) {
+    return (a.x + a.y + a.z) / 3.0f;
+}
+constexpr bool is_black(vec3 a) {
+    return a.x == 0 && a.y == 0 && a.z == 0;
+}
 inline bool is_finite(vec3 a) {
     return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
-inline vec3 lerp(vec3 a, vec3 b, float t) { return a * (1 - t) + b * t; }
+inline vec3 lerp(vec3 a, vec3 b, float t) {
+    return a * (1 - t) + b * t;
+}
 
 /// Orthonormal basis around a unit normal (Duff et al. 2017, "Building an Orthonormal Basis,
 /// Revisited"). Local z is the normal.

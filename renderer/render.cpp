@@ -1,13 +1,13 @@
 #include "renderer/render.h"
 
 #include <fmt/core.h>
+#include <pmmintrin.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_scheduler_observer.h>
 #include <xmmintrin.h>
-#include <pmmintrin.h>
 
 #include <chrono>
 #include <thread>
@@ -28,38 +28,50 @@ void set_flush_to_zero() {
 
 // Flush-to-zero and denormals-are-zero on every worker that joins the arena.
 class flush_to_zero_observer : public tbb::task_scheduler_observer {
-public:
-    explicit flush_to_zero_observer(tbb::task_arena& arena) : tbb::task_scheduler_observer(arena) { observe(true); }
+  public:
+    explicit flush_to_zero_observer(tbb::task_arena& arena) : tbb::task_scheduler_observer(arena) {
+        observe(true);
+    }
     ~flush_to_zero_observer() override { observe(false); }
     void on_scheduler_entry(bool) override { set_flush_to_zero(); }
 };
 
-int channels_of(aov_kind kind) { return kind == aov_kind::depth || kind == aov_kind::ao ? 1 : 3; }
+int channels_of(aov_kind kind) {
+    return kind == aov_kind::depth || kind == aov_kind::ao ? 1 : 3;
+}
 
 // Per-pixel running sums, in double, in the fixed order of the passes.
 struct accumulator {
     int width, height;
-    std::vector<double> mean, m2;  // Welford, RGB
+    std::vector<double> mean, m2;                 // Welford, RGB
     std::vector<std::vector<double>> layer_sums;  // per requested layer (not variance)
 };
 
 std::string format_duration(double seconds) {
     if (!std::isfinite(seconds)) return "?";
     int s = int(seconds + 0.5);
-    return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60) : fmt::format("{}:{:02}", s / 60, s % 60);
+    return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+                     : fmt::format("{}:{:02}", s / 60, s % 60);
 }
 
 }  // namespace
 
 std::string to_string(aov_kind kind) {
     switch (kind) {
-        case aov_kind::albedo: return "albedo";
-        case aov_kind::normal: return "normal";
-        case aov_kind::depth: return "depth";
-        case aov_kind::ao: return "ao";
-        case aov_kind::irradiance: return "irradiance";
-        case aov_kind::visible_irradiance: return "visible_irradiance";
-        case aov_kind::variance: return "variance";
+        case aov_kind::albedo:
+            return "albedo";
+        case aov_kind::normal:
+            return "normal";
+        case aov_kind::depth:
+            return "depth";
+        case aov_kind::ao:
+            return "ao";
+        case aov_kind::irradiance:
+            return "irradiance";
+        case aov_kind::visible_irradiance:
+            return "visible_irradiance";
+        case aov_kind::variance:
+            return "variance";
     }
     return "?";
 }
@@ -71,15 +83,16 @@ std::vector<aov_kind> parse_aovs(const std::string& list) {
         size_t end = list.find(',', start);
         std::string name = list.substr(start, end == std::string::npos ? std::string::npos : end - start);
         bool found = false;
-        for (aov_kind k : {aov_kind::albedo, aov_kind::normal, aov_kind::depth, aov_kind::ao, aov_kind::irradiance,
-                           aov_kind::visible_irradiance, aov_kind::variance})
+        for (aov_kind k : {aov_kind::albedo, aov_kind::normal, aov_kind::depth, aov_kind::ao,
+                           aov_kind::irradiance, aov_kind::visible_irradiance, aov_kind::variance})
             if (name == to_string(k)) {
                 if (std::find(result.begin(), result.end(), k) == result.end()) result.push_back(k);
                 found = true;
             }
         if (!found)
             throw error("--aov", fmt::format("unknown layer '{}' (albedo, normal, depth, ao, irradiance, "
-                                             "visible_irradiance, variance)", name));
+                                             "visible_irradiance, variance)",
+                                             name));
         if (end == std::string::npos) break;
         start = end + 1;
     }
@@ -92,10 +105,14 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
     const size_t pixels = size_t(width) * height;
     using clock = std::chrono::steady_clock;
     auto start = clock::now();
-    auto seconds_since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+    auto seconds_since = [](clock::time_point t) {
+        return std::chrono::duration<double>(clock::now() - t).count();
+    };
     env_sampler env(s.env);
     render_context ctx{s, accel, env};
-    auto wants = [&](aov_kind k) { return std::find(options.aovs.begin(), options.aovs.end(), k) != options.aovs.end(); };
+    auto wants = [&](aov_kind k) {
+        return std::find(options.aovs.begin(), options.aovs.end(), k) != options.aovs.end();
+    };
     trace_options trace;
     trace.integrator = options.integrator;
     trace.max_depth = options.max_depth;
@@ -121,54 +138,71 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
     const int tiles_x = (width + tile_size - 1) / tile_size, tiles_y = (height + tile_size - 1) / tile_size;
     auto render_pass = [&](uint32_t pass) {
         const double inv_n = 1.0 / (double(pass) + 1);
-        tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& range) {
-            counters& count = per_thread.local();
-            for (int tile = range.begin(); tile != range.end(); ++tile) {
-                int x0 = (tile % tiles_x) * tile_size, y0 = (tile / tiles_x) * tile_size;
-                for (int y = y0; y < std::min(y0 + tile_size, height); ++y)
-                    for (int x = x0; x < std::min(x0 + tile_size, width); ++x) {
-                        size_t p = size_t(y) * width + x;
-                        sampler beauty = pixel_sampler(options.seed, x, y, width, pass);
-                        vec2 film_point = film_sample(beauty, x, y);
-                        ray r{s.camera.position, camera_direction(s.camera, s.film, film_point.x, film_point.y, tan_half_fov)};
-                        sample_result sample;
-                        if (first_hit_layers) {
-                            sampler aov = pixel_sampler(hash(options.seed, aov_stream), x, y, width, pass);
-                            sample = trace_sample(ctx, trace, r, beauty, aov);
-                        } else {
-                            sample = trace_sample(ctx, trace, r, beauty, beauty);  // draws nothing from aov
-                        }
-                        count.rays += sample.rays;
-                        vec3 L = sample.radiance;
-                        if (!is_finite(L)) {
-                            ++count.nonfinite;
-                            L = vec3(0);
-                        }
-                        for (int c = 0; c < 3; ++c) {  // Welford's running mean and M2
-                            double& mean = acc.mean[p * 3 + size_t(c)];
-                            double delta = double(L[c]) - mean;
-                            mean += delta * inv_n;
-                            acc.m2[p * 3 + size_t(c)] += delta * (double(L[c]) - mean);
-                        }
-                        const first_hit& f = sample.first;
-                        for (size_t l = 0; l < options.aovs.size(); ++l) {
-                            double* sums = acc.layer_sums[l].data();
-                            auto add = [&](vec3 v) {
-                                for (int c = 0; c < 3; ++c) sums[p * 3 + size_t(c)] += double(v[c]);
-                            };
-                            switch (options.aovs[l]) {
-                                case aov_kind::albedo: add(f.albedo); break;
-                                case aov_kind::normal: add(f.normal); break;
-                                case aov_kind::irradiance: add(f.irradiance); break;
-                                case aov_kind::visible_irradiance: add(f.visible_irradiance); break;
-                                case aov_kind::depth: sums[p] += double(f.depth); break;
-                                case aov_kind::ao: sums[p] += double(f.ao); break;
-                                case aov_kind::variance: break;
+        tbb::parallel_for(
+            tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& range) {
+                counters& count = per_thread.local();
+                for (int tile = range.begin(); tile != range.end(); ++tile) {
+                    int x0 = (tile % tiles_x) * tile_size, y0 = (tile / tiles_x) * tile_size;
+                    for (int y = y0; y < std::min(y0 + tile_size, height); ++y)
+                        for (int x = x0; x < std::min(x0 + tile_size, width); ++x) {
+                            size_t p = size_t(y) * width + x;
+                            sampler beauty = pixel_sampler(options.seed, x, y, width, pass);
+                            vec2 film_point = film_sample(beauty, x, y);
+                            ray r{s.camera.position, camera_direction(s.camera, s.film, film_point.x,
+                                                                      film_point.y, tan_half_fov)};
+                            sample_result sample;
+                            if (first_hit_layers) {
+                                sampler aov =
+                                    pixel_sampler(hash(options.seed, aov_stream), x, y, width, pass);
+                                sample = trace_sample(ctx, trace, r, beauty, aov);
+                            } else {
+                                sample =
+                                    trace_sample(ctx, trace, r, beauty, beauty);  // draws nothing from aov
+                            }
+                            count.rays += sample.rays;
+                            vec3 L = sample.radiance;
+                            if (!is_finite(L)) {
+                                ++count.nonfinite;
+                                L = vec3(0);
+                            }
+                            for (int c = 0; c < 3; ++c) {  // Welford's running mean and M2
+                                double& mean = acc.mean[p * 3 + size_t(c)];
+                                double delta = double(L[c]) - mean;
+                                mean += delta * inv_n;
+                                acc.m2[p * 3 + size_t(c)] += delta * (double(L[c]) - mean);
+                            }
+                            const first_hit& f = sample.first;
+                            for (size_t l = 0; l < options.aovs.size(); ++l) {
+                                double* sums = acc.layer_sums[l].data();
+                                auto add = [&](vec3 v) {
+                                    for (int c = 0; c < 3; ++c) sums[p * 3 + size_t(c)] += double(v[c]);
+                                };
+                                switch (options.aovs[l]) {
+                                    case aov_kind::albedo:
+                                        add(f.albedo);
+                                        break;
+                                    case aov_kind::normal:
+                                        add(f.normal);
+                                        break;
+                                    case aov_kind::irradiance:
+                                        add(f.irradiance);
+                                        break;
+                                    case aov_kind::visible_irradiance:
+                                        add(f.visible_irradiance);
+                                        break;
+                                    case aov_kind::depth:
+                                        sums[p] += double(f.depth);
+                                        break;
+                                    case aov_kind::ao:
+                                        sums[p] += double(f.ao);
+                                        break;
+                                    case aov_kind::variance:
+                                        break;
+                                }
                             }
                         }
-                    }
-            }
-        });
+                }
+            });
     };
 
     const double setup_seconds = seconds_since(start);
@@ -179,7 +213,9 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
         while (spp < options.spp) {
             double elapsed = seconds_since(start);
             // whole passes only: stop before a pass that would overrun the budget
-            if (options.time_budget > 0 && spp > 0 && elapsed + (elapsed - setup_seconds) / spp > options.time_budget) break;
+            if (options.time_budget > 0 && spp > 0 &&
+                elapsed + (elapsed - setup_seconds) / spp > options.time_budget)
+                break;
             render_pass(uint32_t(spp));
             ++spp;
             elapsed = seconds_since(start);
@@ -191,10 +227,11 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
                                                      : (elapsed - setup_seconds) / spp * (options.spp - spp);
                 if (options.time_budget > 0 && options.spp < std::numeric_limits<int>::max())
                     eta = std::min(eta, (elapsed - setup_seconds) / spp * (options.spp - spp));
-                fmt::print(stderr, "\rrender: {} spp{}  {:.2f} Msamples/s  {:.2f} Mrays/s  ETA {}   ", spp,
-                           options.spp < std::numeric_limits<int>::max() ? fmt::format("/{}", options.spp) : "",
-                           double(spp) * double(pixels) / elapsed * 1e-6, double(rays) / elapsed * 1e-6,
-                           format_duration(eta));
+                fmt::print(
+                    stderr, "\rrender: {} spp{}  {:.2f} Msamples/s  {:.2f} Mrays/s  ETA {}   ", spp,
+                    options.spp < std::numeric_limits<int>::max() ? fmt::format("/{}", options.spp) : "",
+                    double(spp) * double(pixels) / elapsed * 1e-6, double(rays) / elapsed * 1e-6,
+                    format_duration(eta));
             }
         }
     });
@@ -214,9 +251,9 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
         aov_kind k = options.aovs[l];
         image layer(width, height, channels_of(k));
         for (size_t i = 0; i < layer.data.size(); ++i)
-            layer.data[i] = k == aov_kind::variance
-                                ? (spp > 1 ? float(acc.m2[i] / (spp - 1) / spp) : 0.0f)  // variance of the mean
-                                : float(acc.layer_sums[l][i] / spp);
+            layer.data[i] = k == aov_kind::variance ? (spp > 1 ? float(acc.m2[i] / (spp - 1) / spp)
+                                                               : 0.0f)  // variance of the mean
+                                                    : float(acc.layer_sums[l][i] / spp);
         result.layers.emplace_back(k, std::move(layer));
     }
     return result;

@@ -19,9 +19,9 @@ std::vector<aov_kind> parse_aovs(const std::string& list);
 
 struct render_options {
     integrator_type integrator = integrator_type::path;
-    int spp = 64;             // samples per pixel (the most, with a time budget)
-    double time_budget = 0;   // seconds; 0: none. Only whole passes are rendered.
-    int threads = 0;          // 0: every core
+    int spp = 64;            // samples per pixel (the most, with a time budget)
+    double time_budget = 0;  // seconds; 0: none. Only whole passes are rendered.
+    int threads = 0;         // 0: every core
     int max_depth = 64;
     float ao_distance = INFINITY;
     uint64_t seed = 0;

@@ -53,21 +53,31 @@ void render_command(const render_command_options& options) {
         {"program", "iblab render"},
         {"version", IBLAB_VERSION},
         {"scene", options.scene.path},
-        {"environment", {{"file", s.env.file}, {"layout", to_string(s.env.layout)},
-                         {"width", s.env.width}, {"height", s.env.height},
-                         {"rotation_deg", s.env.rotation_deg}, {"clamped_negative_texels", s.env.clamped_texels}}},
+        {"environment",
+         {{"file", s.env.file},
+          {"layout", to_string(s.env.layout)},
+          {"width", s.env.width},
+          {"height", s.env.height},
+          {"rotation_deg", s.env.rotation_deg},
+          {"clamped_negative_texels", s.env.clamped_texels}}},
         {"film", {{"width", s.film.width}, {"height", s.film.height}}},
         {"triangles", triangles},
-        {"options", {{"integrator", to_string(r.integrator)}, {"spp", r.spp}, {"time_budget_s", r.time_budget},
-                     {"threads", r.threads}, {"max_depth", r.max_depth},
-                     {"ao_distance", std::isfinite(r.ao_distance) ? nlohmann::json(r.ao_distance) : nlohmann::json("infinite")},
-                     {"aov", aovs}}},
+        {"options",
+         {{"integrator", to_string(r.integrator)},
+          {"spp", r.spp},
+          {"time_budget_s", r.time_budget},
+          {"threads", r.threads},
+          {"max_depth", r.max_depth},
+          {"ao_distance",
+           std::isfinite(r.ao_distance) ? nlohmann::json(r.ao_distance) : nlohmann::json("infinite")},
+          {"aov", aovs}}},
         {"seed", r.seed},
         {"spp", result.spp},
         {"seconds", result.seconds},
         {"rays", result.rays},
         {"rays_per_second", result.seconds > 0 ? double(result.rays) / result.seconds : 0.0},
-        {"samples_per_second", result.seconds > 0 ? double(result.spp) * s.film.width * s.film.height / result.seconds : 0.0},
+        {"samples_per_second",
+         result.seconds > 0 ? double(result.spp) * s.film.width * s.film.height / result.seconds : 0.0},
         {"nonfinite_samples", result.nonfinite_samples},
         {"dispersion_wavelengths_nm", channel_wavelengths_nm},
         {"layers", "beauty in R, G, B; extra layers as <layer>.R/G/B, or <layer>.Y for depth and ao"},
@@ -75,12 +85,14 @@ void render_command(const render_command_options& options) {
 
     std::string json_path = output + ".json";
     std::string png_path = out_path.replace_extension(".png").string();
-    std::string exr_tmp = temporary_path(output), json_tmp = temporary_path(json_path), png_tmp = temporary_path(png_path);
+    std::string exr_tmp = temporary_path(output), json_tmp = temporary_path(json_path),
+                png_tmp = temporary_path(png_path);
     try {
         write_exr(exr_tmp, layers);
         write_png(png_tmp, preview_image(result.beauty),
                   "iblab preview, tone-mapped: linear radiance clamped to [0, 1], sRGB transfer function. "
-                  "The data is in " + fs::path(output).filename().string());
+                  "The data is in " +
+                      fs::path(output).filename().string());
         std::ofstream(json_tmp) << info.dump(2) << "\n";
         fs::rename(exr_tmp, output);
         fs::rename(png_tmp, png_path);

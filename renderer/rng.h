@@ -17,7 +17,9 @@ constexpr uint64_t mix64(uint64_t x) {
     x ^= x >> 33;
     return x;
 }
-constexpr uint64_t hash(uint64_t a, uint64_t b) { return mix64(a ^ mix64(b + 0x9e3779b97f4a7c15ull)); }
+constexpr uint64_t hash(uint64_t a, uint64_t b) {
+    return mix64(a ^ mix64(b + 0x9e3779b97f4a7c15ull));
+}
 
 /// PCG32 (O'Neill 2014): XSH-RR output of a 64-bit LCG, one stream per sequence number.
 struct pcg32 {
@@ -37,21 +39,23 @@ struct pcg32 {
 };
 
 /// Maps 32 random bits to [0, 1) (largest value 1 - 2^-24, never 1).
-constexpr float to_unit_float(uint32_t bits) { return float(bits >> 8) * 0x1p-24f; }
+constexpr float to_unit_float(uint32_t bits) {
+    return float(bits >> 8) * 0x1p-24f;
+}
 
 /// The samples of one (pixel, sample index): the first few 2D draws are an Owen-scrambled
 /// Sobol (0,2)-sequence, padded with a fresh shuffle and scramble per draw (Burley 2020,
 /// "Practical Hash-based Owen Scrambling"); later draws come from PCG32, where stratification
 /// no longer pays for its cost.
 class sampler {
-public:
+  public:
     sampler(uint64_t seed, uint64_t pixel, uint32_t sample_index);
     vec2 next2d();
     float next1d() { return next2d().x; }
 
     static constexpr int stratified_draws = 3;
 
-private:
+  private:
     uint64_t pixel_seed_;
     uint32_t sample_index_;
     int draw_ = 0;

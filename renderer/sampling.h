@@ -11,7 +11,9 @@ namespace iblab {
 
 /// Cosine-weighted direction about local +z (Malley's method on a concentric disk).
 vec3 sample_cosine_hemisphere(vec2 u);
-inline float cosine_hemisphere_pdf(float cos_theta) { return cos_theta > 0 ? cos_theta * inv_pi : 0; }
+inline float cosine_hemisphere_pdf(float cos_theta) {
+    return cos_theta > 0 ? cos_theta * inv_pi : 0;
+}
 
 vec2 sample_concentric_disk(vec2 u);
 
@@ -30,7 +32,7 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
 /// 24-bit grid; probability() reports the rounded table's probabilities, which are exactly
 /// those of sample() (a cell whose weight rounds away gets probability 0, honestly reported).
 class alias_table {
-public:
+  public:
     alias_table() = default;
     explicit alias_table(std::span<const double> weights);
 
@@ -53,7 +55,7 @@ public:
     float threshold(size_t slot) const { return slots_[slot].threshold; }
     uint32_t alias(size_t slot) const { return slots_[slot].alias; }
 
-private:
+  private:
     struct slot {
         float threshold;  // keep the slot's own cell if u.y < threshold
         uint32_t alias;

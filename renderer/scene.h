@@ -29,8 +29,8 @@ struct mesh {
 struct punctual_light {
     enum class kind { directional, point };
     kind type = kind::directional;
-    vec3 intensity{1};   // colour x intensity
-    vec3 position;       // point
+    vec3 intensity{1};         // colour x intensity
+    vec3 position;             // point
     vec3 direction{0, -1, 0};  // directional: the direction the light travels (node's -Z)
 };
 

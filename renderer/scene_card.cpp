@@ -26,7 +26,9 @@ void reject_unknown_keys(const std::string& path, const json& object, const std:
     std::string unknown;
     for (const auto& [key, value] : object.items())
         if (!known.count(key)) unknown += (unknown.empty() ? "" : ", ") + ("'" + key + "'");
-    if (!unknown.empty()) throw error(path, fmt::format("unknown key{} {}{}", unknown.find(',') != std::string::npos ? "s" : "", unknown, where));
+    if (!unknown.empty())
+        throw error(path, fmt::format("unknown key{} {}{}", unknown.find(',') != std::string::npos ? "s" : "",
+                                      unknown, where));
 }
 
 template <typename T>
@@ -60,7 +62,8 @@ camera card_camera(const std::string& path, const json& card, const gltf_content
     if (c.is_number_integer()) {
         int index = c.get<int>();
         if (index < 0 || size_t(index) >= content.cameras.size())
-            throw error(path, fmt::format("camera {} does not exist ({} in the glTF)", index, content.cameras.size()));
+            throw error(path, fmt::format("camera {} does not exist ({} in the glTF)", index,
+                                          content.cameras.size()));
         return content.cameras[size_t(index)];
     }
     if (!c.is_object()) throw error(path, "'camera' must be a glTF camera index or an object");
@@ -127,14 +130,16 @@ scene load_scene(const scene_request& request) {
     std::string env_file = request.env_file;
     if (env_file.empty()) {
         if (!env.contains("file"))
-            throw error(path, is_gltf(path) ? "a glTF scene needs --env FILE" : "the card has no environment 'file'");
+            throw error(
+                path, is_gltf(path) ? "a glTF scene needs --env FILE" : "the card has no environment 'file'");
         env_file = (base / get<std::string>(path, env, "file", "", " in environment")).string();
     }
     float intensity = get<float>(path, env, "intensity", 1, " in environment");
     float rotation = get<float>(path, env, "rotation_deg", 0, " in environment");
     if (!std::isfinite(intensity) || intensity < 0) throw error(path, "environment 'intensity' must be >= 0");
     if (!std::isfinite(rotation)) throw error(path, "environment 'rotation_deg' must be finite");
-    s.env = load_envmap(env_file, get<std::string>(path, env, "format", "auto", " in environment"), intensity, rotation);
+    s.env = load_envmap(env_file, get<std::string>(path, env, "format", "auto", " in environment"), intensity,
+                        rotation);
     return s;
 }
 

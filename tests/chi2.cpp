@@ -59,9 +59,10 @@ chi2_result chi2_test(const std::vector<double>& observed, const std::vector<dou
     }
     r.degrees_of_freedom = std::max(cells - 1, 1);
     r.p_value = std::isfinite(r.statistic) ? gamma_q(r.degrees_of_freedom / 2.0, r.statistic / 2) : 0;
-    r.summary = fmt::format("chi2 = {:.2f}, dof = {}, p = {:.4g} ({} cells, {} pooled with {} observed / {:.1f} expected)",
-                            r.statistic, r.degrees_of_freedom, r.p_value, observed.size(), pooled_cells,
-                            pooled_observed, pooled_expected);
+    r.summary = fmt::format(
+        "chi2 = {:.2f}, dof = {}, p = {:.4g} ({} cells, {} pooled with {} observed / {:.1f} expected)",
+        r.statistic, r.degrees_of_freedom, r.p_value, observed.size(), pooled_cells, pooled_observed,
+        pooled_expected);
     return r;
 }
 

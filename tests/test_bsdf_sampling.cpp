@@ -90,8 +90,8 @@ struct adaptive_result {
 };
 
 template <class function>
-void integrate_adaptive(const function& f, double a0, double a1, double b0, double b1,
-                        double coarse, double tolerance, int depth, adaptive_result& result) {
+void integrate_adaptive(const function& f, double a0, double a1, double b0, double b1, double coarse,
+                        double tolerance, int depth, adaptive_result& result) {
     const quadrature_rule& rule = gauss_legendre_8();
     double am = (a0 + a1) / 2, bm = (b0 + b1) / 2;
     double q[4] = {integrate_2d(rule, f, a0, am, b0, bm), integrate_2d(rule, f, am, a1, b0, bm),
@@ -139,8 +139,7 @@ struct sphere_binning {
 
     vec3 direction(double cos_theta, double phi) const {
         double sin_theta = std::sqrt(std::max(0.0, 1 - cos_theta * cos_theta));
-        vec3 local{float(sin_theta * std::cos(phi)), float(sin_theta * std::sin(phi)),
-                   float(cos_theta)};
+        vec3 local{float(sin_theta * std::cos(phi)), float(sin_theta * std::sin(phi)), float(cos_theta)};
         return frame.to_world(local);
     }
 };
@@ -151,8 +150,7 @@ struct expected_probabilities {
     double error_estimate = 0;  // of that integral, from the adaptive cubature
 };
 
-expected_probabilities integrate_pdf(const sphere_binning& binning, const iblab::surface& s,
-                                     vec3 wo) {
+expected_probabilities integrate_pdf(const sphere_binning& binning, const iblab::surface& s, vec3 wo) {
     expected_probabilities result;
     result.cells.assign(size_t(binning.cells()), 0.0);
     auto pdf = [&](double cos_theta, double phi) {
@@ -238,11 +236,10 @@ double expect_sampler_matches_pdf(const chi2_case& c, uint64_t seed) {
     EXPECT_EQ(impossible, 0) << "samples in cells where the pdf is zero";
 
     std::vector<double> expected_counts(expected.cells.size());
-    for (size_t i = 0; i < expected.cells.size(); ++i)
-        expected_counts[i] = expected.cells[i] * chi2_samples;
+    for (size_t i = 0; i < expected.cells.size(); ++i) expected_counts[i] = expected.cells[i] * chi2_samples;
     chi2_result r = chi2_test(observed, expected_counts);
-    std::printf("[ chi2     ] %s: %s; pdf integral %.6f (+- %.1e)\n", c.name.c_str(),
-                r.summary.c_str(), expected.integral, expected.error_estimate);
+    std::printf("[ chi2     ] %s: %s; pdf integral %.6f (+- %.1e)\n", c.name.c_str(), r.summary.c_str(),
+                expected.integral, expected.error_estimate);
     EXPECT_GT(r.p_value, alpha_level) << r.summary;
     return expected.integral;
 }
@@ -271,8 +268,7 @@ void expect_sample_agrees_with_eval(const iblab::surface& s, uint64_t seed) {
             << "sample pdf " << sample->pdf << ", bsdf_pdf " << pdf << " (sample " << i << ")";
         for (int k = 0; k < 3; ++k)
             ASSERT_TRUE(near_relative(sample->weight[k], f[k] / pdf, 1e-3))
-                << "weight " << sample->weight[k] << ", eval / pdf " << f[k] / pdf << " (sample "
-                << i << ")";
+                << "weight " << sample->weight[k] << ", eval / pdf " << f[k] / pdf << " (sample " << i << ")";
     }
     EXPECT_GT(checked, 10000);
 }
@@ -284,8 +280,7 @@ TEST(bsdf_chi2, gauss_legendre_rule_is_exact_for_polynomials) {
     quadrature_rule rule = gauss_legendre(8);
     for (int k = 0; k < 16; ++k) {
         double sum = 0;
-        for (size_t i = 0; i < rule.nodes.size(); ++i)
-            sum += rule.weights[i] * std::pow(rule.nodes[i], k);
+        for (size_t i = 0; i < rule.nodes.size(); ++i) sum += rule.weights[i] * std::pow(rule.nodes[i], k);
         EXPECT_NEAR(sum, k % 2 == 0 ? 2.0 / (k + 1) : 0.0, 1e-13) << "x^" << k;
     }
 }
@@ -295,8 +290,7 @@ TEST(bsdf_chi2, lambertian) {
     vec3 wo = direction_at(30);
     expect_sampler_matches_pdf({"lambertian, wo 30 deg", s, wo}, 1);
     // A cosine lobe is smooth; the quadrature must find its integral of 1.
-    EXPECT_NEAR(integrate_pdf(sphere_binning{iblab::frame::from_normal(s.ng)}, s, wo).integral, 1,
-                1e-5);
+    EXPECT_NEAR(integrate_pdf(sphere_binning{iblab::frame::from_normal(s.ng)}, s, wo).integral, 1, 1e-5);
 }
 
 TEST(bsdf_chi2, lambertian_tilted_shading_normal) {
@@ -314,8 +308,8 @@ TEST(bsdf_chi2, glossy) {
     for (float roughness : {0.3f, 0.6f, 0.9f}) {
         for (double wo_deg : {0.0, 45.0, 80.0}) {
             iblab::surface s = make_surface(iblab::material_type::glossy, 0, roughness);
-            std::string name = "glossy roughness " + std::to_string(roughness).substr(0, 3) +
-                               ", wo " + std::to_string(int(wo_deg)) + " deg";
+            std::string name = "glossy roughness " + std::to_string(roughness).substr(0, 3) + ", wo " +
+                               std::to_string(int(wo_deg)) + " deg";
             double integral = expect_sampler_matches_pdf({name, s, direction_at(wo_deg)}, seed++);
             // At normal incidence wi = reflect(n, h) is above the horizon iff theta_h < 45 deg,
             // and GGX's P(tan^2 theta_h < t) = t / (alpha^2 + t): an independent check of both
@@ -329,23 +323,21 @@ TEST(bsdf_chi2, glossy) {
 
 TEST(bsdf_chi2, glossy_tilted_shading_normal) {
     iblab::surface rough = make_surface(iblab::material_type::glossy, tilt_deg, 0.6f);
-    expect_sampler_matches_pdf({"glossy tilted roughness 0.6, wo 45 deg", rough, direction_at(45)},
-                               20);
+    expect_sampler_matches_pdf({"glossy tilted roughness 0.6, wo 45 deg", rough, direction_at(45)}, 20);
     iblab::surface smooth = make_surface(iblab::material_type::glossy, tilt_deg, 0.3f);
-    expect_sampler_matches_pdf(
-        {"glossy tilted roughness 0.3, wo 80 deg from ns", smooth, direction_at(-70)}, 21);
+    expect_sampler_matches_pdf({"glossy tilted roughness 0.3, wo 80 deg from ns", smooth, direction_at(-70)},
+                               21);
 }
 
 TEST(bsdf_sampling, sample_pdf_and_weight_agree_with_eval) {
     uint64_t seed = 100;
     for (double tilt : {0.0, tilt_deg}) {
         SCOPED_TRACE("tilt " + std::to_string(tilt));
-        expect_sample_agrees_with_eval(make_surface(iblab::material_type::lambertian, tilt),
-                                       seed++);
+        expect_sample_agrees_with_eval(make_surface(iblab::material_type::lambertian, tilt), seed++);
         for (float roughness : {0.3f, 0.6f, 0.9f}) {
             SCOPED_TRACE("glossy roughness " + std::to_string(roughness));
-            expect_sample_agrees_with_eval(
-                make_surface(iblab::material_type::glossy, tilt, roughness), seed++);
+            expect_sample_agrees_with_eval(make_surface(iblab::material_type::glossy, tilt, roughness),
+                                           seed++);
         }
     }
 }
@@ -370,8 +362,8 @@ double integrate_hemisphere(const function& f) {
             sum += integrate_2d(
                 rule,
                 [&](double theta, double phi) {
-                    vec3 h{float(std::sin(theta) * std::cos(phi)),
-                           float(std::sin(theta) * std::sin(phi)), float(std::cos(theta))};
+                    vec3 h{float(std::sin(theta) * std::cos(phi)), float(std::sin(theta) * std::sin(phi)),
+                           float(std::cos(theta))};
                     return f(h) * std::sin(theta);  // solid angle dw = sin theta dtheta dphi
                 },
                 theta_edges[k], theta_edges[k + 1], 2 * pi_d * j / phi_panels,
@@ -384,8 +376,8 @@ double integrate_hemisphere(const function& f) {
 TEST(bsdf_ggx, distribution_is_normalized) {
     // The projected microfacet area is the macro-surface's: integral of D(h) cos theta_h = 1.
     for (float alpha : {0.02f, 0.09f, 0.36f, 0.81f, 1.0f}) {
-        double integral = integrate_hemisphere(
-            [&](vec3 h) { return double(iblab::ggx_d(h, alpha)) * double(h.z); });
+        double integral =
+            integrate_hemisphere([&](vec3 h) { return double(iblab::ggx_d(h, alpha)) * double(h.z); });
         EXPECT_NEAR(integral, 1, 1e-3) << "alpha " << alpha;
     }
 }
@@ -399,8 +391,8 @@ TEST(bsdf_ggx, visible_normals_are_normalized) {
                 vec3{float(std::sin(radians(wo_deg))), 0.3f, float(std::cos(radians(wo_deg)))});
             double g1 = 1 / (1 + double(iblab::ggx_lambda(wo, alpha)));
             double integral = integrate_hemisphere([&](vec3 h) {
-                return g1 * std::max(0.0, double(iblab::dot(wo, h))) *
-                       double(iblab::ggx_d(h, alpha)) / double(wo.z);
+                return g1 * std::max(0.0, double(iblab::dot(wo, h))) * double(iblab::ggx_d(h, alpha)) /
+                       double(wo.z);
             });
             EXPECT_NEAR(integral, 1, 1e-3) << "alpha " << alpha << ", wo " << wo_deg << " deg";
         }
@@ -444,8 +436,8 @@ struct dielectric_case {
 };
 
 void expect_dielectric_samples(const dielectric_case& c, uint64_t seed) {
-    SCOPED_TRACE(std::string(c.entering ? "entering" : "leaving") + ", " +
-                 std::to_string(c.angle_deg) + " deg");
+    SCOPED_TRACE(std::string(c.entering ? "entering" : "leaving") + ", " + std::to_string(c.angle_deg) +
+                 " deg");
     iblab::surface s = make_surface(iblab::material_type::dielectric);
     s.ior = 1.5f;
     // wo in the xz-plane, pointing away from the interface into the medium it is in.
@@ -463,8 +455,7 @@ void expect_dielectric_samples(const dielectric_case& c, uint64_t seed) {
     int reflected = 0;
     for (int i = 0; i < samples; ++i) {
         vec2 u = random.next2d();
-        std::optional<iblab::bsdf_sample> sample =
-            iblab::bsdf_sample_direction(s, wo, u, random.next1d());
+        std::optional<iblab::bsdf_sample> sample = iblab::bsdf_sample_direction(s, wo, u, random.next1d());
         ASSERT_TRUE(sample.has_value());
         ASSERT_TRUE(sample->delta);
         ASSERT_EQ(sample->pdf, 0);
@@ -484,8 +475,7 @@ void expect_dielectric_samples(const dielectric_case& c, uint64_t seed) {
             ASSERT_LE(wi.x * wo.x, 0);
             ASSERT_NEAR(wi.y, 0, 1e-6f);
             // Radiance is scaled by (n_wo / n_wi)^2 = eta^2 on crossing (pbrt-v4, 9.5.2).
-            for (int k = 0; k < 3; ++k)
-                ASSERT_NEAR(sample->weight[k], s.base_color[k] * eta * eta, 1e-6f);
+            for (int k = 0; k < 3; ++k) ASSERT_NEAR(sample->weight[k], s.base_color[k] * eta * eta, 1e-6f);
         }
     }
     if (total_internal_reflection) {
@@ -494,8 +484,7 @@ void expect_dielectric_samples(const dielectric_case& c, uint64_t seed) {
     }
     // The reflect-or-refract choice follows Fresnel: a two-cell chi-square test.
     std::vector<double> observed{double(reflected), double(samples - reflected)};
-    std::vector<double> expected{double(reflectance) * samples,
-                                 (1 - double(reflectance)) * samples};
+    std::vector<double> expected{double(reflectance) * samples, (1 - double(reflectance)) * samples};
     chi2_result r = chi2_test(observed, expected);
     std::printf("[ chi2     ] dielectric %s %.0f deg: F %.6f, reflected %.6f; %s\n",
                 c.entering ? "entering" : "leaving", c.angle_deg, double(reflectance),
@@ -519,8 +508,7 @@ TEST(bsdf_sampling, shading_normal_rule_for_reflection_only_lobes) {
     // ns tilted 10 degrees towards +x: a direction just below ng's tangent plane on the +x
     // side is still above ns's. Such a pair is a transmission by ng, so a reflection-only
     // BSDF gives nothing, though by ns it would be a reflection.
-    for (iblab::material_type type :
-         {iblab::material_type::lambertian, iblab::material_type::glossy}) {
+    for (iblab::material_type type : {iblab::material_type::lambertian, iblab::material_type::glossy}) {
         iblab::surface s = make_surface(type, tilt_deg, 0.6f);
         vec3 wo = iblab::normalize(vec3{-0.3f, 0.2f, 1});
         vec3 below_ng = direction_at(93);
@@ -537,9 +525,8 @@ TEST(bsdf_sampling, shading_normal_rule_for_reflection_only_lobes) {
 
 TEST(bsdf_sampling, samples_stay_on_the_side_of_the_geometric_normal) {
     test_random random(400);
-    for (iblab::material_type type :
-         {iblab::material_type::lambertian, iblab::material_type::glossy,
-          iblab::material_type::mirror, iblab::material_type::dielectric}) {
+    for (iblab::material_type type : {iblab::material_type::lambertian, iblab::material_type::glossy,
+                                      iblab::material_type::mirror, iblab::material_type::dielectric}) {
         iblab::surface s = make_surface(type, tilt_deg, 0.6f);
         int sampled = 0;
         for (int i = 0; i < 100000; ++i) {

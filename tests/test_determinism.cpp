@@ -22,13 +22,15 @@ render_result render_default(int threads, uint64_t seed) {
     options.threads = threads;
     options.seed = seed;
     options.quiet = true;
-    options.aovs = {aov_kind::albedo, aov_kind::normal, aov_kind::depth, aov_kind::ao, aov_kind::irradiance,
-                    aov_kind::visible_irradiance, aov_kind::variance};
+    options.aovs = {aov_kind::albedo,  aov_kind::normal,     aov_kind::depth,
+                    aov_kind::ao,      aov_kind::irradiance, aov_kind::visible_irradiance,
+                    aov_kind::variance};
     return render(s, accel, options);
 }
 
 bool same_bits(const image& a, const image& b) {
-    return a.data.size() == b.data.size() && std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(float)) == 0;
+    return a.data.size() == b.data.size() &&
+           std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(float)) == 0;
 }
 
 TEST(determinism, one_and_two_threads_give_the_same_bits) {
@@ -59,7 +61,8 @@ TEST(sampler, first_draws_of_a_pixel_are_a_0_2_net) {
                     sampler s(11, 1234, i);
                     vec2 u;
                     for (int d = 0; d <= draw; ++d) u = s.next2d();
-                    ++count[size_t(uint32_t(u.y * float(cells_y)) * cells_x + uint32_t(u.x * float(cells_x)))];
+                    ++count[size_t(uint32_t(u.y * float(cells_y)) * cells_x +
+                                   uint32_t(u.x * float(cells_x)))];
                 }
                 for (int c : count) ASSERT_EQ(c, 1) << "draw " << draw << ", m " << m << ", kx " << kx;
             }

@@ -52,9 +52,8 @@ std::vector<double> latlong_texel_probabilities(const envmap& env) {
     for (int i = 0; i < env.texel_count(); ++i) {
         vec3 t = env.texels[size_t(i)];
         int row = i / env.width;
-        double solid_angle =
-            2 * pi_d / env.width *
-            (std::cos(pi_d * row / env.height) - std::cos(pi_d * (row + 1) / env.height));
+        double solid_angle = 2 * pi_d / env.width *
+                             (std::cos(pi_d * row / env.height) - std::cos(pi_d * (row + 1) / env.height));
         p[size_t(i)] = (double(t.x) + double(t.y) + double(t.z)) / 3 * solid_angle;
         total += p[size_t(i)];
     }
@@ -86,8 +85,7 @@ std::vector<double> latlong_bin_probabilities(const envmap& env, const phi_z_gri
         int col = texel % env.width, row = texel / env.width;
         double phi_a = 2 * pi_d * (double(col) / env.width - 0.5) - rotation;
         double phi_b = phi_a + 2 * pi_d / env.width;
-        double z_a = std::cos(pi_d * (row + 1) / env.height),
-               z_b = std::cos(pi_d * row / env.height);
+        double z_a = std::cos(pi_d * (row + 1) / env.height), z_b = std::cos(pi_d * row / env.height);
         double area = (phi_b - phi_a) * (z_b - z_a);
         // The rectangle, wrapped into [-pi, pi): at most two pieces.
         double shift = std::floor((phi_a + pi_d) / (2 * pi_d)) * 2 * pi_d;
@@ -95,10 +93,9 @@ std::vector<double> latlong_bin_probabilities(const envmap& env, const phi_z_gri
         phi_b -= shift;
         auto add_piece = [&](double a, double b) {
             for_each_overlap(z_a, z_b, grid.z0, grid.z1, grid.nz, [&](int j, double z_overlap) {
-                for_each_overlap(
-                    a, b, grid.phi0, grid.phi1, grid.nphi, [&](int i, double phi_overlap) {
-                        bins[size_t(j * grid.nphi + i)] += p * phi_overlap * z_overlap / area;
-                    });
+                for_each_overlap(a, b, grid.phi0, grid.phi1, grid.nphi, [&](int i, double phi_overlap) {
+                    bins[size_t(j * grid.nphi + i)] += p * phi_overlap * z_overlap / area;
+                });
             });
         };
         add_piece(phi_a, std::min(phi_b, pi_d));
@@ -108,8 +105,7 @@ std::vector<double> latlong_bin_probabilities(const envmap& env, const phi_z_gri
 }
 
 // Bin probabilities of any map by the midpoint rule on k x k points of each bin.
-std::vector<double> numeric_bin_probabilities(const env_sampler& sampler, const phi_z_grid& grid,
-                                              int k) {
+std::vector<double> numeric_bin_probabilities(const env_sampler& sampler, const phi_z_grid& grid, int k) {
     std::vector<double> bins(size_t(grid.cells()), 0.0);
     double dphi = grid.dphi() / k, dz = grid.dz() / k;
     for (int j = 0; j < grid.nz * k; ++j) {
@@ -149,17 +145,16 @@ sample_run draw_samples(const env_sampler& sampler, const envmap& env, const phi
         run.counts[b < 0 ? size_t(grid.cells()) : size_t(b)] += 1;
         auto note = [&](int& counter, const char* what) {
             if (counter++ == 0 && run.first_problem.empty())
-                run.first_problem = fmt::format(
-                    "{} at u_point = ({:a}, {:a}): wi = ({}, {}, {}), texel {}", what, u.x, u.y,
-                    s->wi.x, s->wi.y, s->wi.z, texel_index(env, map_from_world(env, s->wi)));
+                run.first_problem =
+                    fmt::format("{} at u_point = ({:a}, {:a}): wi = ({}, {}, {}), texel {}", what, u.x, u.y,
+                                s->wi.x, s->wi.y, s->wi.z, texel_index(env, map_from_world(env, s->wi)));
         };
         float pdf = sampler.pdf(s->wi);
         if (!(std::abs(pdf - s->pdf) <= 1e-4f * s->pdf))
             note(run.pdf_mismatches, "pdf() differs from the sample's pdf");
         vec3 looked_up = env_radiance(env, s->wi);
         if (is_black(looked_up)) note(run.dark_texels, "the direction looks up a black texel");
-        if (!(looked_up.x == s->radiance.x && looked_up.y == s->radiance.y &&
-              looked_up.z == s->radiance.z))
+        if (!(looked_up.x == s->radiance.x && looked_up.y == s->radiance.y && looked_up.z == s->radiance.z))
             note(run.radiance_mismatches, "the direction looks up another radiance");
     }
     return run;
@@ -168,8 +163,8 @@ sample_run draw_samples(const env_sampler& sampler, const envmap& env, const phi
 // Chi-square of a run's samples against bin probabilities, given the probability `mass` of a
 // sample not coming back empty (1, or the part of the sphere an angular map covers); what the
 // grid misses is expected in the last cell. Empty samples are checked apart.
-testing::chi2_result chi2_of(const sample_run& run, const std::vector<double>& probabilities,
-                             double mass, const char* name) {
+testing::chi2_result chi2_of(const sample_run& run, const std::vector<double>& probabilities, double mass,
+                             const char* name) {
     std::vector<double> expected;
     double inside = 0, samples = sample_count - run.failed;
     for (double p : probabilities) {
@@ -189,8 +184,7 @@ void expect_consistent(const sample_run& run) {
 }
 
 // Draws a million samples of a lat-long map and tests them against the exact bin probabilities.
-void expect_latlong_chi2(const envmap& env, const phi_z_grid& grid, const char* name,
-                         uint64_t seed) {
+void expect_latlong_chi2(const envmap& env, const phi_z_grid& grid, const char* name, uint64_t seed) {
     env_sampler sampler(env);
     sample_run run = draw_samples(sampler, env, grid, seed);
     // pdf() integrates to one, so a sample that comes back empty is light lost: a bias.
@@ -206,15 +200,13 @@ void expect_latlong_chi2(const envmap& env, const phi_z_grid& grid, const char* 
 double latlong_pdf_integral(const env_sampler& sampler, const envmap& env, int k) {
     double rotation = double(env.rotation_deg) * pi_d / 180, sum = 0;
     for (int row = 0; row < env.height; ++row) {
-        double z_a = std::cos(pi_d * (row + 1) / env.height),
-               z_b = std::cos(pi_d * row / env.height);
+        double z_a = std::cos(pi_d * (row + 1) / env.height), z_b = std::cos(pi_d * row / env.height);
         double dz = (z_b - z_a) / k, dphi = 2 * pi_d / (env.width * k);
         for (int j = 0; j < k; ++j) {
             double z = z_a + (j + 0.5) * dz, r = std::sqrt(std::max(0.0, 1 - z * z));
             for (int i = 0; i < env.width * k; ++i) {
                 double phi = -pi_d + (i + 0.5) * dphi - rotation;
-                sum += double(sampler.pdf(
-                           {float(r * std::cos(phi)), float(z), float(r * std::sin(phi))})) *
+                sum += double(sampler.pdf({float(r * std::cos(phi)), float(z), float(r * std::sin(phi))})) *
                        dphi * dz;
             }
         }
@@ -317,8 +309,7 @@ TEST(env_sampling, no_leaks_past_seam_or_pole) {
         envmap env = latlong_map(64, 32);
         for (int row = 0; row < 32; ++row)
             for (int col = 0; col < 64; ++col)
-                if (c.lit(col, row, 64, 32))
-                    env.texels[size_t(row * 64 + col)] = {1, 1 + float(row % 3), 1};
+                if (c.lit(col, row, 64, 32)) env.texels[size_t(row * 64 + col)] = {1, 1 + float(row % 3), 1};
         env_sampler sampler(env);
         sample_run run = draw_samples(sampler, env, coarse_grid, seed++);
         EXPECT_EQ(run.failed, 0) << "samples came back empty, light the render would miss";
@@ -351,16 +342,14 @@ TEST(env_sampling, pdf_finite_and_positive_everywhere) {
             directions.push_back(normalize(d));
     pcg32 rng(4, 4);
     for (int k = 0; k < 10000; ++k)
-        directions.push_back(
-            normalize({2 * to_unit_float(rng.next()) - 1, 2 * to_unit_float(rng.next()) - 1,
-                       2 * to_unit_float(rng.next()) - 1}));
+        directions.push_back(normalize({2 * to_unit_float(rng.next()) - 1, 2 * to_unit_float(rng.next()) - 1,
+                                        2 * to_unit_float(rng.next()) - 1}));
     for (const envmap* env : {&cube, &angular}) {
         env_sampler sampler(*env);
         for (vec3 d : directions) {
             float pdf = sampler.pdf(d);
-            ASSERT_TRUE(std::isfinite(pdf) && pdf > 0)
-                << to_string(env->layout) << ": pdf " << pdf << " at (" << d.x << ", " << d.y
-                << ", " << d.z << ")";
+            ASSERT_TRUE(std::isfinite(pdf) && pdf > 0) << to_string(env->layout) << ": pdf " << pdf << " at ("
+                                                       << d.x << ", " << d.y << ", " << d.z << ")";
         }
     }
     envmap latlong = latlong_map(16, 8, vec3(1));
@@ -376,12 +365,10 @@ envmap random_map(env_layout layout, int n, uint64_t seed) {
     pcg32 rng(seed, 3);
     int count = n * n * (layout == env_layout::cube ? 6 : 1);
     for (int i = 0; i < count; ++i) {
-        float scale = to_unit_float(rng.next()) < 0.1f
-                          ? 0.0f
-                          : 10 * std::pow(to_unit_float(rng.next()), 3.0f);
+        float scale =
+            to_unit_float(rng.next()) < 0.1f ? 0.0f : 10 * std::pow(to_unit_float(rng.next()), 3.0f);
         env.texels.push_back(
-            vec3{to_unit_float(rng.next()), to_unit_float(rng.next()), to_unit_float(rng.next())} *
-            scale);
+            vec3{to_unit_float(rng.next()), to_unit_float(rng.next()), to_unit_float(rng.next())} * scale);
     }
     return env;
 }

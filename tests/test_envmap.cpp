@@ -34,8 +34,7 @@ vec3 to_vec3(double x, double y, double z) {
 // u, v in [0, 1], v = 0 the top row.
 vec3 latlong_direction(double u, double v) {
     double phi = 2 * pi_d * (u - 0.5), theta = pi_d * v;
-    return to_vec3(std::sin(theta) * std::cos(phi), std::cos(theta),
-                   std::sin(theta) * std::sin(phi));
+    return to_vec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
 }
 
 // The OpenGL table solved for the direction: s, t in [0, 1] on face 0..5 (+X -X +Y -Y +Z -Z).
@@ -143,8 +142,8 @@ TEST(envmap, cube_mapping) {
     for (const table_row& r : rows) {
         int texel = texel_index(env, normalize(r.d));
         int expected = r.face * n * n + int(r.t * n) * n + int(r.s * n);
-        EXPECT_EQ(texel, expected) << r.face_name << ": face " << texel / (n * n) << " row "
-                                   << texel / n % n << " column " << texel % n;
+        EXPECT_EQ(texel, expected) << r.face_name << ": face " << texel / (n * n) << " row " << texel / n % n
+                                   << " column " << texel % n;
         // The scale of the direction does not matter (ma divides it out).
         EXPECT_EQ(texel_index(env, r.d * 3.0f), expected) << r.face_name;
     }
@@ -181,14 +180,12 @@ TEST(envmap, angular_mapping) {
     EXPECT_EQ(cell({0, 1, 0}), std::pair(mid, int(0.25 * n)));
     EXPECT_EQ(cell({0, -1, 0}), std::pair(mid, int(0.75 * n)));
     // r = acos(z) / (pi sqrt(x^2 + y^2)): 60 degrees from +Z towards +X is a = 1/3.
-    EXPECT_EQ(cell({float(std::sin(pi_d / 3)), 0, 0.5f}),
-              std::pair(int((1 + 1 / 3.0) / 2 * n), mid));
+    EXPECT_EQ(cell({float(std::sin(pi_d / 3)), 0, 0.5f}), std::pair(int((1 + 1 / 3.0) / 2 * n), mid));
 
     // The rim is -Z: directions a hair from -Z land in texels at the rim, on their side.
     for (double psi = 0; psi < 2 * pi_d; psi += 0.1) {
         double delta = 1e-3;
-        vec3 d = to_vec3(std::sin(delta) * std::cos(psi), std::sin(delta) * std::sin(psi),
-                         -std::cos(delta));
+        vec3 d = to_vec3(std::sin(delta) * std::cos(psi), std::sin(delta) * std::sin(psi), -std::cos(delta));
         auto [i, j] = cell(d);
         double a = 2 * (i + 0.5) / n - 1, b = 1 - 2 * (j + 0.5) / n;
         EXPECT_GT(std::hypot(a, b), 1 - 1.5 * 2.0 / n) << "psi " << psi;
@@ -210,9 +207,8 @@ TEST(envmap, angular_mapping) {
 // texel_point_direction is what the sampler draws with: all of a texel's square maps back into it.
 TEST(envmap, texel_point_direction_round_trip) {
     pcg32 rng(7, 1);
-    for (envmap env :
-         {indexed_map(env_layout::latlong, 24, 12), indexed_map(env_layout::cube, 5, 5),
-          indexed_map(env_layout::angular, 20, 20)}) {
+    for (envmap env : {indexed_map(env_layout::latlong, 24, 12), indexed_map(env_layout::cube, 5, 5),
+                       indexed_map(env_layout::angular, 20, 20)}) {
         SCOPED_TRACE(to_string(env.layout));
         for (int texel = 0; texel < env.texel_count(); ++texel) {
             std::optional<vec3> centre = texel_point_direction(env, texel, {0.5f, 0.5f});
@@ -249,22 +245,18 @@ double total_solid_angle(const envmap& env) {
 
 TEST(envmap, texel_solid_angles_sum_to_4pi) {
     for (auto [w, h] : {std::pair{64, 32}, {7, 3}, {1024, 512}})
-        EXPECT_NEAR(total_solid_angle(indexed_map(env_layout::latlong, w, h)) / (4 * pi_d), 1, 1e-6)
-            << w;
+        EXPECT_NEAR(total_solid_angle(indexed_map(env_layout::latlong, w, h)) / (4 * pi_d), 1, 1e-6) << w;
     for (int n : {1, 5, 64})
-        EXPECT_NEAR(total_solid_angle(indexed_map(env_layout::cube, n, n)) / (4 * pi_d), 1, 1e-6)
-            << n;
+        EXPECT_NEAR(total_solid_angle(indexed_map(env_layout::cube, n, n)) / (4 * pi_d), 1, 1e-6) << n;
     for (int n : {16, 64, 257})
-        EXPECT_NEAR(total_solid_angle(indexed_map(env_layout::angular, n, n)) / (4 * pi_d), 1, 1e-3)
-            << n;
+        EXPECT_NEAR(total_solid_angle(indexed_map(env_layout::angular, n, n)) / (4 * pi_d), 1, 1e-3) << n;
 
     // A lat-long row's exact solid angle, (2 pi / W)(cos theta0 - cos theta1). The renderer's pi
     // is a float (3e-8 relative): that moves the polar rows' cos theta1 by 1e-6 of their solid
     // angle.
     envmap env = indexed_map(env_layout::latlong, 64, 32);
     for (int row = 0; row < 32; ++row) {
-        double exact =
-            2 * pi_d / 64 * (std::cos(pi_d * row / 32) - std::cos(pi_d * (row + 1) / 32));
+        double exact = 2 * pi_d / 64 * (std::cos(pi_d * row / 32) - std::cos(pi_d * (row + 1) / 32));
         EXPECT_NEAR(texel_solid_angle(env, row * 64 + 5) / exact, 1, 1e-5) << "row " << row;
     }
 }
@@ -290,8 +282,7 @@ TEST(envmap, texel_jacobian_integrates_to_solid_angle) {
             double sum = 0;
             for (int j = 0; j < k; ++j)
                 for (int i = 0; i < k; ++i)
-                    if (auto d =
-                            texel_point_direction(env, texel, {(i + 0.5f) / k, (j + 0.5f) / k}))
+                    if (auto d = texel_point_direction(env, texel, {(i + 0.5f) / k, (j + 0.5f) / k}))
                         sum += double(texel_jacobian(env, texel, *d));
             double expected = texel_solid_angle(env, texel);
             // Both are midpoint rules of a smooth density, except where the disk's rim cuts an
@@ -484,9 +475,8 @@ TEST(envmap, load_cube_cross) {
         vec3 axis;
         int column, row;
     };
-    const face_cell faces[] = {{"+X", {1, 0, 0}, 2, 1}, {"-X", {-1, 0, 0}, 0, 1},
-                               {"+Y", {0, 1, 0}, 1, 0}, {"-Y", {0, -1, 0}, 1, 2},
-                               {"+Z", {0, 0, 1}, 1, 1}, {"-Z", {0, 0, -1}, 3, 1}};
+    const face_cell faces[] = {{"+X", {1, 0, 0}, 2, 1},  {"-X", {-1, 0, 0}, 0, 1}, {"+Y", {0, 1, 0}, 1, 0},
+                               {"-Y", {0, -1, 0}, 1, 2}, {"+Z", {0, 0, 1}, 1, 1},  {"-Z", {0, 0, -1}, 3, 1}};
     for (int f = 0; f < 6; ++f) {
         const face_cell& c = faces[f];
         EXPECT_EQ(env_radiance(env, c.axis).x, cell_id(c.column, c.row)) << c.name;
@@ -576,12 +566,8 @@ std::string error_message(F f) {
 TEST(envmap, load_errors_name_file_and_texel) {
     temp_dir dir;
     std::string nan_file = dir.file("nan.exr"), inf_file = dir.file("inf.exr");
-    write_rgb(nan_file, 8, 4, [](int x, int y) {
-        return vec3{1, x == 3 && y == 1 ? NAN : 1.0f, 1};
-    });
-    write_rgb(inf_file, 8, 4, [](int x, int y) {
-        return vec3{x == 6 && y == 2 ? INFINITY : 1.0f, 1, 1};
-    });
+    write_rgb(nan_file, 8, 4, [](int x, int y) { return vec3{1, x == 3 && y == 1 ? NAN : 1.0f, 1}; });
+    write_rgb(inf_file, 8, 4, [](int x, int y) { return vec3{x == 6 && y == 2 ? INFINITY : 1.0f, 1, 1}; });
     std::string nan_message = error_message([&] { load_envmap(nan_file); });
     EXPECT_NE(nan_message.find(nan_file), std::string::npos) << nan_message;
     EXPECT_NE(nan_message.find("(3, 1)"), std::string::npos) << nan_message;
@@ -667,8 +653,7 @@ void expect_background(const envmap& env, vec3 forward, vec3 up) {
     double worst = 0;
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
-            vec3 encoded{result.beauty.at(x, y, 0), result.beauty.at(x, y, 1),
-                         result.beauty.at(x, y, 2)};
+            vec3 encoded{result.beauty.at(x, y, 0), result.beauty.at(x, y, 1), result.beauty.at(x, y, 2)};
             vec3 seen = normalize(encoded * 2.0f - vec3(1));
             vec3 ray = camera_direction(s.camera, s.film, float(x) + 0.5f, float(y) + 0.5f);
             // the map's frame: undo a turn of `rotation` counter-clockwise about +Y
@@ -678,14 +663,14 @@ void expect_background(const envmap& env, vec3 forward, vec3 up) {
             double footprint = 0;  // the renderer jitters over the pixel
             for (auto [cx, cy] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}})
                 footprint = std::max(
-                    footprint, angle_between(ray, camera_direction(s.camera, s.film, float(x + cx),
-                                                                   float(y + cy))));
+                    footprint,
+                    angle_between(ray, camera_direction(s.camera, s.film, float(x + cx), float(y + cy))));
             double error = angle_between(seen, expected);
             worst = std::max(worst, error);
             ASSERT_LE(error, footprint + texel_radius(env) + 1e-4)
-                << to_string(env.layout) << " pixel (" << x << ", " << y << ") sees (" << seen.x
-                << ", " << seen.y << ", " << seen.z << "), the ray in the map's frame is ("
-                << expected.x << ", " << expected.y << ", " << expected.z << ")";
+                << to_string(env.layout) << " pixel (" << x << ", " << y << ") sees (" << seen.x << ", "
+                << seen.y << ", " << seen.z << "), the ray in the map's frame is (" << expected.x << ", "
+                << expected.y << ", " << expected.z << ")";
         }
     // Pixel-sized errors at most: a mapping that is a texel off somewhere would still pass above,
     // but a wrong axis or flip would be off by tens of degrees.

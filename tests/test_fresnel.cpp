@@ -100,8 +100,7 @@ TEST(fresnel, refract_is_unit_length) {
         for (double angle = 0; angle < 90; angle += 7.5) {
             std::optional<vec3> wt = iblab::refract(direction_at(angle), {0, 0, 1}, eta);
             if (!wt) continue;  // total internal reflection, tested above
-            EXPECT_NEAR(iblab::length(*wt), 1.0f, 1e-6f)
-                << "eta " << eta << ", " << angle << " deg";
+            EXPECT_NEAR(iblab::length(*wt), 1.0f, 1e-6f) << "eta " << eta << ", " << angle << " deg";
         }
     }
 }

@@ -14,9 +14,12 @@ using testing::make_sphere;
 
 // A camera at distance 4 from a unit sphere at the origin, with a field of view so narrow
 // that every pixel sees the sphere.
-camera sphere_camera() { return look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180); }
+camera sphere_camera() {
+    return look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180);
+}
 
-render_result render_scene(const scene& s, int spp, std::vector<aov_kind> aovs, integrator_type integrator = integrator_type::path) {
+render_result render_scene(const scene& s, int spp, std::vector<aov_kind> aovs,
+                           integrator_type integrator = integrator_type::path) {
     bvh accel(s);
     render_options options;
     options.spp = spp;
@@ -36,7 +39,8 @@ const image& layer(const render_result& r, aov_kind kind) {
 // Every pixel's value against its expectation, by the pixel's own standard error: the image
 // mean within 3 standard errors, no pixel beyond 5, and at most 1% of pixels beyond 3 (as
 // for Gaussian noise, where 0.27% would be).
-void expect_within_noise(const image& value, const image& variance, const std::function<float(int, int, int)>& expected) {
+void expect_within_noise(const image& value, const image& variance,
+                         const std::function<float(int, int, int)>& expected) {
     double sum_diff = 0, sum_var = 0;
     int beyond_3 = 0, count = 0;
     for (int y = 0; y < value.height; ++y)
@@ -44,8 +48,9 @@ void expect_within_noise(const image& value, const image& variance, const std::f
             for (int c = 0; c < value.channels; ++c) {
                 double d = double(value.at(x, y, c)) - double(expected(x, y, c));
                 double se = std::sqrt(double(variance.at(x, y, c)));
-                ASSERT_LE(std::abs(d), 5 * se + 1e-6) << "pixel (" << x << ", " << y << ") channel " << c
-                                                      << " value " << value.at(x, y, c) << " expected " << expected(x, y, c);
+                ASSERT_LE(std::abs(d), 5 * se + 1e-6)
+                    << "pixel (" << x << ", " << y << ") channel " << c << " value " << value.at(x, y, c)
+                    << " expected " << expected(x, y, c);
                 beyond_3 += std::abs(d) > 3 * se + 1e-6;
                 sum_diff += d;
                 sum_var += se * se;
@@ -53,7 +58,8 @@ void expect_within_noise(const image& value, const image& variance, const std::f
             }
     EXPECT_LE(beyond_3, std::max(1, count / 100)) << "pixels beyond 3 standard errors";
     double mean_diff = sum_diff / count, mean_se = std::sqrt(sum_var) / count;
-    EXPECT_LE(std::abs(mean_diff), 3 * mean_se + 1e-7) << "image mean off by " << mean_diff << ", standard error " << mean_se;
+    EXPECT_LE(std::abs(mean_diff), 3 * mean_se + 1e-7)
+        << "image mean off by " << mean_diff << ", standard error " << mean_se;
 }
 
 // For a layer without its own variance: pixels are independent estimates of the same value,
@@ -83,8 +89,8 @@ TEST(furnace, lambertian_sphere_renders_its_albedo) {
 }
 
 TEST(furnace, mirror_sphere_renders_exactly_one) {
-    scene s = make_scene({make_sphere({0, 0, 0}, 1, 48, 24, true, 0)}, {testing::mirror()}, constant_envmap(vec3(1)),
-                         sphere_camera(), 16, 16);
+    scene s = make_scene({make_sphere({0, 0, 0}, 1, 48, 24, true, 0)}, {testing::mirror()},
+                         constant_envmap(vec3(1)), sphere_camera(), 16, 16);
     render_result r = render_scene(s, 16, {});
     for (float v : r.beauty.data) ASSERT_NEAR(v, 1.0f, 1e-5f);
 }
@@ -117,9 +123,10 @@ TEST(furnace, irradiance_is_pi_everywhere) {
 TEST(furnace, ao_under_a_sphere) {
     // A small patch facing +Y, a black sphere of radius 1 whose centre is 3 above it:
     // a = 1 - (r / d)^2 = 0.8889.
-    scene s = make_scene({testing::make_quad({0, 0, 0}, {0, 1, 0}, 0.05f, 0), make_sphere({0, 3, 0}, 1, 256, 128, false, 1)},
-                         {testing::lambertian(vec3(0.5f)), testing::lambertian(vec3(0))}, constant_envmap(vec3(1)),
-                         look_at({0, 1.5f, 1.5f}, {0, 0, 0}, {0, 1, 0}, 0.5f * pi / 180), 32, 32);
+    scene s = make_scene(
+        {testing::make_quad({0, 0, 0}, {0, 1, 0}, 0.05f, 0), make_sphere({0, 3, 0}, 1, 256, 128, false, 1)},
+        {testing::lambertian(vec3(0.5f)), testing::lambertian(vec3(0))}, constant_envmap(vec3(1)),
+        look_at({0, 1.5f, 1.5f}, {0, 0, 0}, {0, 1, 0}, 0.5f * pi / 180), 32, 32);
     render_result r = render_scene(s, 256, {aov_kind::ao, aov_kind::visible_irradiance});
     const image& ao = layer(r, aov_kind::ao);
     double mean = 0;
@@ -136,9 +143,10 @@ TEST(furnace, ao_under_a_sphere) {
 }
 
 TEST(furnace, ao_distance_bounds_the_rays) {
-    scene s = make_scene({testing::make_quad({0, 0, 0}, {0, 1, 0}, 0.05f, 0), make_sphere({0, 3, 0}, 1, 64, 32, false, 0)},
-                         {testing::lambertian(vec3(0.5f))}, constant_envmap(vec3(1)),
-                         look_at({0, 1.5f, 1.5f}, {0, 0, 0}, {0, 1, 0}, 0.5f * pi / 180), 8, 8);
+    scene s = make_scene(
+        {testing::make_quad({0, 0, 0}, {0, 1, 0}, 0.05f, 0), make_sphere({0, 3, 0}, 1, 64, 32, false, 0)},
+        {testing::lambertian(vec3(0.5f))}, constant_envmap(vec3(1)),
+        look_at({0, 1.5f, 1.5f}, {0, 0, 0}, {0, 1, 0}, 0.5f * pi / 180), 8, 8);
     bvh accel(s);
     render_options options;
     options.spp = 64;
@@ -154,13 +162,16 @@ TEST(linear_environment, lambertian_sphere_renders_rho_times_one_plus_ny_over_3)
     // z = cos(theta) within a lat-long row), gives E(n) = pi (1 + n.y / 3).
     envmap env = constant_envmap(vec3(1), 256, 128);
     for (int row = 0; row < env.height; ++row) {
-        float y0 = std::cos(pi * float(row) / float(env.height)), y1 = std::cos(pi * float(row + 1) / float(env.height));
-        for (int col = 0; col < env.width; ++col) env.texels[size_t(row * env.width + col)] = vec3(1 + 0.5f * (y0 + y1) / 2);
+        float y0 = std::cos(pi * float(row) / float(env.height)),
+              y1 = std::cos(pi * float(row + 1) / float(env.height));
+        for (int col = 0; col < env.width; ++col)
+            env.texels[size_t(row * env.width + col)] = vec3(1 + 0.5f * (y0 + y1) / 2);
     }
     float rho = 0.6f;
     for (camera cam : {sphere_camera(), look_at({0, 4, 0.01f}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180),
                        look_at({0, -4, 0.01f}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180)}) {
-        scene s = make_scene({make_sphere({0, 0, 0}, 1, 96, 48, false, 0)}, {testing::lambertian(vec3(rho))}, env, cam, 16, 16);
+        scene s = make_scene({make_sphere({0, 0, 0}, 1, 96, 48, false, 0)}, {testing::lambertian(vec3(rho))},
+                             env, cam, 16, 16);
         render_result r = render_scene(s, 512, {aov_kind::normal, aov_kind::variance});
         const image& normal = layer(r, aov_kind::normal);
         expect_within_noise(r.beauty, layer(r, aov_kind::variance),

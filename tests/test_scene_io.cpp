@@ -22,7 +22,8 @@ struct temp_dir {
     fs::path path;
     temp_dir() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path = fs::temp_directory_path() / ("iblab_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+        path = fs::temp_directory_path() /
+               ("iblab_" + std::string(info->name()) + "_" + std::to_string(getpid()));
         fs::remove_all(path);
         fs::create_directories(path);
     }
@@ -47,23 +48,32 @@ std::string base64(const std::vector<unsigned char>& bytes) {
 
 // A glTF document under construction: one buffer of raw bytes, accessors appended to it.
 struct gltf_builder {
-    json doc = {{"asset", {{"version", "2.0"}}}, {"bufferViews", json::array()}, {"accessors", json::array()}};
+    json doc = {
+        {"asset", {{"version", "2.0"}}}, {"bufferViews", json::array()}, {"accessors", json::array()}};
     std::vector<unsigned char> bytes;
 
     int add_accessor(const void* data, size_t size, int component_type, const char* type, size_t count) {
         while (bytes.size() % 4) bytes.push_back(0);
         size_t offset = bytes.size();
-        bytes.insert(bytes.end(), static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + size);
+        bytes.insert(bytes.end(), static_cast<const unsigned char*>(data),
+                     static_cast<const unsigned char*>(data) + size);
         doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", size}});
-        doc["accessors"].push_back({{"bufferView", doc["bufferViews"].size() - 1}, {"componentType", component_type},
-                                    {"type", type}, {"count", count}});
+        doc["accessors"].push_back({{"bufferView", doc["bufferViews"].size() - 1},
+                                    {"componentType", component_type},
+                                    {"type", type},
+                                    {"count", count}});
         return int(doc["accessors"].size()) - 1;
     }
-    int add_vec3(const std::vector<float>& v) { return add_accessor(v.data(), v.size() * 4, 5126, "VEC3", v.size() / 3); }
-    int add_indices(const std::vector<uint16_t>& v) { return add_accessor(v.data(), v.size() * 2, 5123, "SCALAR", v.size()); }
+    int add_vec3(const std::vector<float>& v) {
+        return add_accessor(v.data(), v.size() * 4, 5126, "VEC3", v.size() / 3);
+    }
+    int add_indices(const std::vector<uint16_t>& v) {
+        return add_accessor(v.data(), v.size() * 2, 5123, "SCALAR", v.size());
+    }
 
     std::string write(const std::string& path) {
-        doc["buffers"] = json::array({{{"byteLength", bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}});
+        doc["buffers"] = json::array({{{"byteLength", bytes.size()},
+                                       {"uri", "data:application/octet-stream;base64," + base64(bytes)}}});
         std::ofstream(path) << doc.dump();
         return path;
     }
@@ -93,7 +103,8 @@ TEST(gltf, node_transforms_apply_to_positions_and_normals) {
     int pos = b.add_vec3({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
     int nrm = b.add_vec3({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
     int idx = b.add_indices({0, 1, 2, 0, 2, 3});
-    b.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"indices", idx}}}}}};
+    b.doc["meshes"] = {
+        {{"primitives", {{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"indices", idx}}}}}};
     // parent: translate (1, 2, 3); child: rotate 90 deg about +Y, scale (2, 1, 1)
     float s = std::sqrt(0.5f);
     b.doc["nodes"] = {{{"translation", {1, 2, 3}}, {"children", {1}}},
@@ -121,7 +132,8 @@ TEST(gltf, mirrored_node_keeps_the_front_face) {
     b.doc["scenes"] = {{{"nodes", {0}}}};
     gltf_content c = load_gltf(b.write(dir.file("t.gltf")));
     const mesh& m = c.meshes[0];
-    vec3 p0 = m.positions[m.triangles[0][0]], p1 = m.positions[m.triangles[0][1]], p2 = m.positions[m.triangles[0][2]];
+    vec3 p0 = m.positions[m.triangles[0][0]], p1 = m.positions[m.triangles[0][1]],
+         p2 = m.positions[m.triangles[0][2]];
     // the triangle faced +Z; mirroring x keeps it facing +Z
     EXPECT_GT(cross(p1 - p0, p2 - p0).z, 0);
 }
@@ -134,9 +146,10 @@ TEST(gltf, materials_of_the_conventions_table) {
         {{"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.4, 0.6, 1}}, {"metallicFactor", 0}}}},
         {{"pbrMetallicRoughness", {{"metallicFactor", 1}, {"roughnessFactor", 0}}}},
         {{"pbrMetallicRoughness", {{"metallicFactor", 1}, {"roughnessFactor", 0.5}}}},
-        {{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 1}}},
-                         {"KHR_materials_ior", {{"ior", 1.7}}},
-                         {"KHR_materials_dispersion", {{"dispersion", 0.5}}}}}}};
+        {{"extensions",
+          {{"KHR_materials_transmission", {{"transmissionFactor", 1}}},
+           {"KHR_materials_ior", {{"ior", 1.7}}},
+           {"KHR_materials_dispersion", {{"dispersion", 0.5}}}}}}};
     json prims = json::array();
     for (int i = 0; i < 4; ++i) prims.push_back({{"attributes", {{"POSITION", pos}}}, {"material", i}});
     b.doc["meshes"] = {{{"primitives", prims}}};
@@ -162,13 +175,17 @@ TEST(gltf, camera_and_punctual_lights_are_placed_by_their_nodes) {
     b.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}}}}}}}};
     b.doc["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}}};
     b.doc["extensionsUsed"] = {"KHR_lights_punctual"};
-    b.doc["extensions"] = {{"KHR_lights_punctual", {{"lights", {{{"type", "directional"}, {"intensity", 3}, {"color", {1, 0.5, 0.25}}},
-                                                              {{"type", "point"}, {"intensity", 2}}}}}}};
+    b.doc["extensions"] = {{"KHR_lights_punctual",
+                            {{"lights",
+                              {{{"type", "directional"}, {"intensity", 3}, {"color", {1, 0.5, 0.25}}},
+                               {{"type", "point"}, {"intensity", 2}}}}}}};
     float s = std::sqrt(0.5f);
-    b.doc["nodes"] = {{{"mesh", 0}},
-                      {{"camera", 0}, {"translation", {0, 0, 5}}, {"rotation", {0, s, 0, s}}},  // looks down -X
-                      {{"rotation", {-s, 0, 0, s}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},  // shines down
-                      {{"translation", {1, 2, 3}}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}}};
+    b.doc["nodes"] = {
+        {{"mesh", 0}},
+        {{"camera", 0}, {"translation", {0, 0, 5}}, {"rotation", {0, s, 0, s}}},  // looks down -X
+        {{"rotation", {-s, 0, 0, s}},
+         {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},  // shines down
+        {{"translation", {1, 2, 3}}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}}};
     b.doc["scenes"] = {{{"nodes", {0, 1, 2, 3}}}};
     gltf_content c = load_gltf(b.write(dir.file("t.gltf")));
     ASSERT_EQ(c.cameras.size(), 1u);
@@ -194,8 +211,10 @@ TEST(gltf, base_colour_texture_is_decoded_from_srgb) {
     int tex = b.add_accessor(uv.data(), uv.size() * 4, 5126, "VEC2", 3);
     b.doc["images"] = {{{"uri", "tex.png"}}};
     b.doc["textures"] = {{{"source", 0}}};
-    b.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0}}}}};
-    b.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", tex}}}, {"material", 0}}}}}};
+    b.doc["materials"] = {
+        {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0}}}}};
+    b.doc["meshes"] = {
+        {{"primitives", {{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", tex}}}, {"material", 0}}}}}};
     b.doc["nodes"] = {{{"mesh", 0}}};
     b.doc["scenes"] = {{{"nodes", {0}}}};
     gltf_content c = load_gltf(b.write(dir.file("t.gltf")));
@@ -234,7 +253,8 @@ struct run_result {
 
 run_result run_iblab(const std::string& args, const temp_dir& dir) {
     std::string err_file = dir.file("stderr.txt");
-    int status = std::system((std::string(IBLAB_BINARY) + " " + args + " > /dev/null 2> " + err_file).c_str());
+    int status =
+        std::system((std::string(IBLAB_BINARY) + " " + args + " > /dev/null 2> " + err_file).c_str());
     std::ifstream in(err_file);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     return {status, text};
@@ -248,7 +268,8 @@ void expect_clean_failure(const std::string& args, const std::string& names, con
     // one line of error (warnings may come before it)
     size_t error_at = r.err.find("iblab: error: ");
     EXPECT_EQ(std::count(r.err.begin() + long(error_at), r.err.end(), '\n'), 1) << r.err;
-    for (const char* f : {"out/x.exr", "out/x.exr.json", "out/x.png"}) EXPECT_FALSE(fs::exists(dir.file(f))) << f;
+    for (const char* f : {"out/x.exr", "out/x.exr.json", "out/x.png"})
+        EXPECT_FALSE(fs::exists(dir.file(f))) << f;
 }
 
 TEST(bad_input, missing_scene_file) {
@@ -265,7 +286,8 @@ TEST(bad_input, card_with_an_unknown_key) {
 TEST(bad_input, card_that_is_not_json) {
     temp_dir dir;
     std::ofstream(dir.file("card.json")) << "{ not json";
-    expect_clean_failure("render " + dir.file("card.json"), dir.file("card.json") + ": not a scene card", dir);
+    expect_clean_failure("render " + dir.file("card.json"), dir.file("card.json") + ": not a scene card",
+                         dir);
 }
 
 TEST(bad_input, gltf_without_env) {
@@ -285,18 +307,21 @@ TEST(bad_input, environment_with_a_nan_texel) {
 TEST(bad_input, garbage_glb) {
     temp_dir dir;
     std::ofstream(dir.file("bad.glb")) << "garbage";
-    expect_clean_failure("render " + dir.file("bad.glb") + " --env " + std::string(IBLAB_SCENES) + "/env/courtyard.exr",
-                         dir.file("bad.glb"), dir);
+    expect_clean_failure(
+        "render " + dir.file("bad.glb") + " --env " + std::string(IBLAB_SCENES) + "/env/courtyard.exr",
+        dir.file("bad.glb"), dir);
 }
 
 TEST(bad_input, unknown_layer) {
     temp_dir dir;
-    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.json --aov albedo,shadows", "unknown layer 'shadows'", dir);
+    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.json --aov albedo,shadows",
+                         "unknown layer 'shadows'", dir);
 }
 
 TEST(cli, render_writes_image_json_and_preview) {
     temp_dir dir;
-    run_result r = run_iblab("render " + std::string(IBLAB_SCENES) + "/default.json --spp 2 --width 32 --height 24 -q --aov ao,depth -o " +
+    run_result r = run_iblab("render " + std::string(IBLAB_SCENES) +
+                                 "/default.json --spp 2 --width 32 --height 24 -q --aov ao,depth -o " +
                                  dir.file("r.exr"),
                              dir);
     ASSERT_EQ(r.status, 0) << r.err;
@@ -307,8 +332,10 @@ TEST(cli, render_writes_image_json_and_preview) {
     json info = json::parse(in);
     EXPECT_EQ(info["spp"], 2);
     EXPECT_GT(info["rays_per_second"].get<double>(), 0);
-    for (const char* key : {"scene", "options", "seed", "seconds", "rays", "version"}) EXPECT_TRUE(info.contains(key)) << key;
-    EXPECT_EQ(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()), 4);  // + stderr.txt: no temp files
+    for (const char* key : {"scene", "options", "seed", "seconds", "rays", "version"})
+        EXPECT_TRUE(info.contains(key)) << key;
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()),
+              4);  // + stderr.txt: no temp files
 }
 
 }  // namespace

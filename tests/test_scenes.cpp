@@ -29,7 +29,8 @@ mesh make_quad(vec3 centre, vec3 normal, float size, int material) {
     m.name = "quad";
     m.material = material;
     float h = size / 2;
-    for (auto [a, b] : {std::pair{-h, -h}, {h, -h}, {h, h}, {-h, h}}) m.positions.push_back(centre + f.s * a + f.t * b);
+    for (auto [a, b] : {std::pair{-h, -h}, {h, -h}, {h, h}, {-h, h}})
+        m.positions.push_back(centre + f.s * a + f.t * b);
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
     return m;
 }

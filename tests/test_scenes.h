@@ -12,8 +12,8 @@ mesh make_sphere(vec3 centre, float radius, int segments, int rings, bool smooth
 mesh make_quad(vec3 centre, vec3 normal, float size, int material);
 
 /// A scene with the given meshes and materials, a camera and film, lit by `env`.
-scene make_scene(std::vector<mesh> meshes, std::vector<material> materials, envmap env, camera cam,
-                 int width, int height);
+scene make_scene(std::vector<mesh> meshes, std::vector<material> materials, envmap env, camera cam, int width,
+                 int height);
 
 material lambertian(vec3 albedo);
 material mirror(vec3 reflectance = vec3(1));
