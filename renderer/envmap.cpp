@@ -232,27 +232,48 @@ int texel_index(const envmap& env, vec3 d) {
 }
 
 double texel_solid_angle(const envmap& env, int texel) {
+    constexpr double pi_d = std::numbers::pi;
     int w = env.width, h = env.height;
     int col = texel % w, row = (texel / w) % h;
     switch (env.layout) {
         case env_layout::latlong:
-            return (2 * double(pi) / w) *
-                   (std::cos(double(pi) * row / h) - std::cos(double(pi) * (row + 1) / h));
+            return (2 * pi_d / w) * (std::cos(pi_d * row / h) - std::cos(pi_d * (row + 1) / h));
         case env_layout::cube: {
             double x0 = 2.0 * col / w - 1, x1 = 2.0 * (col + 1) / w - 1;
             double y0 = 2.0 * row / h - 1, y1 = 2.0 * (row + 1) / h - 1;
             return cube_area(x1, y1) - cube_area(x0, y1) - cube_area(x1, y0) + cube_area(x0, y0);
         }
         case env_layout::angular: {
-            // No closed form for a square texel: 16 x 16 midpoint rule over the part in the disk.
-            constexpr int n = 16;
+            // No closed form for a square texel: integrate d(omega)/d(a, b) = pi sin(pi rho) / rho
+            // numerically. Inside the disk it is smooth (4 x 4 Gauss-Legendre is exact to ~1e-9);
+            // a texel the rim cuts gets a 32 x 32 midpoint rule over the part in the disk.
+            double a0 = 2.0 * col / w - 1, b0 = 1 - 2.0 * (row + 1) / h, da = 2.0 / w, db = 2.0 / h;
+            auto density = [](double a, double b) {
+                double rho = std::sqrt(a * a + b * b);
+                return rho > 0 ? pi_d * std::sin(pi_d * rho) / rho : pi_d * pi_d;
+            };
+            bool inside = true;
+            for (double a : {a0, a0 + da})
+                for (double b : {b0, b0 + db}) inside = inside && a * a + b * b <= 1;
             double sum = 0;
+            if (inside) {
+                constexpr double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                         0.8611363115940526};
+                constexpr double wt[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                          0.3478548451374538};
+                for (int j = 0; j < 4; ++j)
+                    for (int i = 0; i < 4; ++i)
+                        sum +=
+                            wt[i] * wt[j] * density(a0 + da * (x[i] + 1) / 2, b0 + db * (x[j] + 1) / 2) / 4;
+                return sum * da * db;
+            }
+            constexpr int n = 32;
             for (int j = 0; j < n; ++j)
                 for (int i = 0; i < n; ++i) {
-                    auto d = point_direction(env, texel, {(i + 0.5f) / n, (j + 0.5f) / n});
-                    if (d) sum += double(texel_jacobian(env, texel, *d));
+                    double a = a0 + da * (i + 0.5) / n, b = b0 + db * (j + 0.5) / n;
+                    if (a * a + b * b <= 1) sum += density(a, b);
                 }
-            return sum / (n * n);
+            return sum * da * db / (n * n);
         }
     }
     return 0;

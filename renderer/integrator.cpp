@@ -56,12 +56,12 @@ void first_hit_estimates(const render_context& ctx, const trace_options& options
     vec3 ng = dot(n, s.ng) >= 0 ? s.ng : -s.ng;
     vec3 wc = frame::from_normal(n).to_world(sample_cosine_hemisphere(aov.next2d()));
     float cos_c = dot(wc, n);
-    bool wc_above = dot(wc, ng) > 0 && cos_c > 0;
-    bool wc_visible = false;
+    bool wc_above = dot(wc, ng) > 0 && cos_c > 0;  // below the geometric surface: occluded by it
+    bool ao_visible = false;
     if (options.ao && wc_above) {
         ++rays;
-        out.ao = ctx.accel.occluded(spawn_ray(s.p, ng, wc, options.ao_distance)) ? 0.0f : 1.0f;
-        wc_visible = out.ao > 0 && std::isinf(options.ao_distance);
+        ao_visible = !ctx.accel.occluded(spawn_ray(s.p, ng, wc, options.ao_distance));
+        out.ao = ao_visible ? 1.0f : 0.0f;
     }
     if (!options.irradiance && !options.visible_irradiance) return;
     vec2 u_texel = aov.next2d();
@@ -71,11 +71,10 @@ void first_hit_estimates(const render_context& ctx, const trace_options& options
         vec3 e = radiance * (pi * power_heuristic(cosine_hemisphere_pdf(cos_c), light_pdf));
         out.irradiance += e;
         if (options.visible_irradiance && wc_above) {
-            if (!(options.ao && std::isinf(options.ao_distance))) {
-                ++rays;
-                wc_visible = !ctx.accel.occluded(spawn_ray(s.p, ng, wc));
-            }
-            if (wc_visible) out.visible_irradiance += e;
+            bool reuse_ao_ray = options.ao && std::isinf(options.ao_distance);
+            if (!reuse_ao_ray) ++rays;
+            bool visible = reuse_ao_ray ? ao_visible : !ctx.accel.occluded(spawn_ray(s.p, ng, wc));
+            if (visible) out.visible_irradiance += e;
         }
     }
     if (ls) {
