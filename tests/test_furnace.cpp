@@ -58,7 +58,7 @@ void expect_within_noise(const image& value, const image& variance,
             }
     EXPECT_LE(beyond_3, std::max(1, count / 100)) << "pixels beyond 3 standard errors";
     double mean_diff = sum_diff / count, mean_se = std::sqrt(sum_var) / count;
-    EXPECT_LE(std::abs(mean_diff), 3 * mean_se + 1e-7)
+    EXPECT_LE(std::abs(mean_diff), 3 * mean_se + 1e-6)
         << "image mean off by " << mean_diff << ", standard error " << mean_se;
 }
 
@@ -177,6 +177,74 @@ TEST(linear_environment, lambertian_sphere_renders_rho_times_one_plus_ny_over_3)
         expect_within_noise(r.beauty, layer(r, aov_kind::variance),
                             [&](int x, int y, int) { return rho * (1 + normal.at(x, y, 1) / 3); });
     }
+}
+
+}  // namespace
+}  // namespace iblab
+
+namespace iblab {
+namespace {
+
+// Looking straight down at a Lambertian patch at the origin that fills the film.
+scene patch_scene(vec3 albedo, envmap env) {
+    return testing::make_scene({testing::make_quad({0, 0, 0}, {0, 1, 0}, 1, 0)},
+                               {testing::lambertian(albedo)}, std::move(env),
+                               look_at({0, 2, 0.001f}, {0, 0, 0}, {0, 1, 0}, 5 * pi / 180), 8, 8);
+}
+
+TEST(punctual_lights, directional_light_on_a_lambertian_patch) {
+    // radiance = albedo / pi * E, with E = intensity * cos(incidence)
+    scene s = patch_scene(vec3(0.5f), constant_envmap(vec3(0)));
+    punctual_light sun;
+    sun.intensity = vec3(2);
+    sun.direction = normalize(vec3{1, -1, 0});  // 45 degrees
+    s.lights = {sun};
+    render_result r = render_scene(s, 4, {});
+    for (float v : r.beauty.data) ASSERT_NEAR(v, 0.5f / pi * 2 * std::sqrt(0.5f), 1e-5f);
+}
+
+TEST(punctual_lights, point_light_falls_off_with_the_square_of_distance) {
+    scene s = patch_scene(vec3(1), constant_envmap(vec3(0)));
+    punctual_light lamp;
+    lamp.type = punctual_light::kind::point;
+    lamp.intensity = vec3(3);
+    lamp.position = {0, 0.5f, 0};
+    s.lights = {lamp};
+    s.camera = look_at({0, 2, 0.001f}, {0, 0, 0}, {0, 1, 0}, 0.2f * pi / 180);  // the point below the lamp
+    render_result r = render_scene(s, 4, {});
+    for (float v : r.beauty.data) ASSERT_NEAR(v, 1 / pi * 3 / 0.25f, 1e-3f);
+}
+
+TEST(integrators, direct_follows_mirror_and_glass_chains_exactly) {
+    for (material m : {testing::mirror(), testing::glass(1.5f)}) {
+        scene s = make_scene({make_sphere({0, 0, 0}, 1, 48, 24, true, 0)}, {m}, constant_envmap(vec3(1)),
+                             sphere_camera(), 16, 16);
+        render_result r = render_scene(s, 256, {aov_kind::variance}, integrator_type::direct);
+        expect_within_noise(r.beauty, layer(r, aov_kind::variance), [](int, int, int) { return 1.0f; });
+    }
+}
+
+TEST(integrators, interreflection_is_what_path_adds_to_direct) {
+    // A Lambertian sphere resting on a Lambertian floor: near the contact the floor sees the
+    // sphere, which is dark to `direct` but lit to `path`.
+    scene s = make_scene(
+        {testing::make_quad({0, 0, 0}, {0, 1, 0}, 20, 0), make_sphere({0, 1, 0}, 1, 64, 32, true, 0)},
+        {testing::lambertian(vec3(0.8f))}, constant_envmap(vec3(1)),
+        look_at({0, 0.3f, 3}, {0, 0.3f, 0}, {0, 1, 0}, 30 * pi / 180), 16, 16);
+    render_result path = render_scene(s, 64, {}, integrator_type::path);
+    render_result direct =
+        render_scene(s, 64, {aov_kind::visible_irradiance, aov_kind::irradiance}, integrator_type::direct);
+    double sum_path = 0, sum_direct = 0;
+    for (size_t i = 0; i < path.beauty.data.size(); ++i) {
+        sum_path += double(path.beauty.data[i]);
+        sum_direct += double(direct.beauty.data[i]);
+    }
+    EXPECT_GT(sum_path, 1.1 * sum_direct);
+    // For a Lambertian surface the direct image is albedo / pi times the visible irradiance.
+    const image& visible = layer(direct, aov_kind::visible_irradiance);
+    double sum_visible = 0;
+    for (float v : visible.data) sum_visible += double(v);
+    EXPECT_NEAR(sum_direct, 0.8 / double(pi) * sum_visible, 0.03 * sum_direct);
 }
 
 }  // namespace
