@@ -4,7 +4,6 @@ target_link_libraries(iblab_tests PRIVATE iblab_renderer GTest::gtest GTest::gte
 add_dependencies(iblab_tests iblab)
 target_compile_definitions(iblab_tests PRIVATE
   IBLAB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  IBLAB_TEST_BAD="${CMAKE_CURRENT_SOURCE_DIR}/bad"
   IBLAB_SCENES="${PROJECT_SOURCE_DIR}/scenes"
   IBLAB_BINARY="$<TARGET_FILE:iblab>")
 include(GoogleTest)
