@@ -340,7 +340,7 @@ def setup_render(args, width, height):
 
 
 def setup_index_output(scene, directory):
-    """Compositor: Combined to the render output, IndexOB to directory/index####.exr."""
+    """Compositor: Combined to the render output, IndexOB to directory/index<frame> (a float EXR)."""
     scene.view_layers[0].use_pass_object_index = True
     scene.use_nodes = True
     tree = scene.node_tree
