@@ -4,12 +4,11 @@ namespace iblab {
 
 namespace {
 
-uint32_t reverse_bits(uint32_t x) {
+constexpr uint32_t reverse_bits(uint32_t x) {
     x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
     x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
     x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
-    x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
-    return (x >> 16) | (x << 16);
+    return __builtin_bswap32(x);
 }
 
 // Laine and Karras (2011) hash: each output bit depends only on the input bits below it,
@@ -25,10 +24,11 @@ uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
 
 // Sobol's second dimension (primitive polynomial x + 1): direction numbers v_0 = 2^31,
 // v_i = v_(i-1) ^ (v_(i-1) >> 1). The generator matrix is applied a byte at a time from
-// tables of the XORs of every subset of 8 direction numbers.
+// tables of the XORs of every subset of 8 direction numbers; a second set holds them
+// bit-reversed, the form that Owen scrambling works on.
 struct sobol_dim1_tables {
-    uint32_t bytes[4][256];
-    constexpr sobol_dim1_tables() : bytes{} {
+    uint32_t bytes[4][256], reversed[4][256];
+    constexpr sobol_dim1_tables() : bytes{}, reversed{} {
         uint32_t v[32] = {};
         v[0] = 1u << 31;
         for (int i = 1; i < 32; ++i) v[i] = v[i - 1] ^ (v[i - 1] >> 1);
@@ -38,14 +38,15 @@ struct sobol_dim1_tables {
                 for (int bit = 0; bit < 8; ++bit)
                     if (x & (1u << bit)) r ^= v[8 * b + bit];
                 bytes[b][x] = r;
+                reversed[b][x] = reverse_bits(r);
             }
     }
 };
 constexpr sobol_dim1_tables sobol_dim1;
 
-uint32_t sobol_bits_dim1(uint32_t index) {
-    return sobol_dim1.bytes[0][index & 0xff] ^ sobol_dim1.bytes[1][(index >> 8) & 0xff] ^
-           sobol_dim1.bytes[2][(index >> 16) & 0xff] ^ sobol_dim1.bytes[3][index >> 24];
+uint32_t apply(const uint32_t (&table)[4][256], uint32_t index) {
+    return table[0][index & 0xff] ^ table[1][(index >> 8) & 0xff] ^ table[2][(index >> 16) & 0xff] ^
+           table[3][index >> 24];
 }
 
 }  // namespace
@@ -55,19 +56,25 @@ uint32_t owen_scramble(uint32_t value, uint32_t seed) {
 }
 
 vec2 sobol_2d(uint32_t index) {
-    return {float(reverse_bits(index) >> 8) * 0x1p-24f, float(sobol_bits_dim1(index) >> 8) * 0x1p-24f};
+    return {float(reverse_bits(index) >> 8) * 0x1p-24f,
+            float(apply(sobol_dim1.bytes, index) >> 8) * 0x1p-24f};
 }
 
 sampler::sampler(uint64_t seed, uint64_t pixel, uint32_t sample_index)
-    : pixel_seed_(hash(seed, pixel)), sample_index_(sample_index), rng_(pixel_seed_, sample_index) {}
+    : pixel_seed_(hash(seed, pixel)),
+      reversed_index_(reverse_bits(sample_index)),
+      rng_(pixel_seed_, sample_index) {}
 
 vec2 sampler::next2d() {
     int draw = draw_++;
     if (draw >= stratified_draws) return {to_unit_float(rng_.next()), to_unit_float(rng_.next())};
+    // owen_scramble(v, s) = reverse(permute(reverse(v), s)), written out to skip the reversals
+    // that cancel: the index is shuffled, then each coordinate of its Sobol point scrambled.
     uint64_t h = hash(pixel_seed_, uint64_t(draw));
-    uint32_t index = owen_scramble(sample_index_, uint32_t(h));
-    uint32_t x = owen_scramble(reverse_bits(index), uint32_t(h >> 32));
-    uint32_t y = owen_scramble(sobol_bits_dim1(index), uint32_t(mix64(h)));
+    uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, uint32_t(h)));
+    uint32_t x = reverse_bits(laine_karras_permutation(index, uint32_t(h >> 32)));
+    uint32_t y =
+        reverse_bits(laine_karras_permutation(apply(sobol_dim1.reversed, index), uint32_t(mix64(h))));
     return {to_unit_float(x), to_unit_float(y)};
 }
 

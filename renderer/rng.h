@@ -57,7 +57,7 @@ class sampler {
 
   private:
     uint64_t pixel_seed_;
-    uint32_t sample_index_;
+    uint32_t reversed_index_;  // the sample index, bit-reversed
     int draw_ = 0;
     pcg32 rng_;
 };
