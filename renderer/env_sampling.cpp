@@ -78,10 +78,19 @@ float env_sampler::pdf(vec3 world_dir) const {
 }
 
 env_sampler::lookup_result env_sampler::lookup(vec3 world_dir) const {
+    return lookup(locate(world_dir));
+}
+
+env_sampler::located env_sampler::locate(vec3 world_dir) const {
     vec3 map_dir = map_from_world(*env_, world_dir);
     int texel = texel_index(*env_, map_dir);
-    const texel_entry& e = texels_[size_t(texel)];
-    return {e.radiance, e.probability > 0 ? e.probability / jacobian(texel, map_dir) : 0};
+    __builtin_prefetch(&texels_[size_t(texel)]);
+    return {texel, map_dir};
+}
+
+env_sampler::lookup_result env_sampler::lookup(const located& where) const {
+    const texel_entry& e = texels_[size_t(where.texel)];
+    return {e.radiance, e.probability > 0 ? e.probability / jacobian(where.texel, where.map_dir) : 0};
 }
 
 }  // namespace iblab

@@ -35,6 +35,15 @@ class env_sampler {
     };
     lookup_result lookup(vec3 world_dir) const;
 
+    /// The texel of a direction, found ahead of need: locate() starts loading its entry, so
+    /// that a lookup after traversal finds it in cache.
+    struct located {
+        int texel;
+        vec3 map_dir;
+    };
+    located locate(vec3 world_dir) const;
+    lookup_result lookup(const located& where) const;
+
     /// Starts loading what sample(u_texel, ...) will read, so that a caller can overlap the
     /// memory latency of a large map with ray traversal.
     void prefetch_sample(vec2 u_texel) const {

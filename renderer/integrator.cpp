@@ -42,7 +42,8 @@ vec3 direct_light(const render_context& ctx, const surface& s, vec3 wo, vec2 u_t
 }
 
 // Environment light arriving along a BSDF-sampled direction, MIS-weighted against light sampling.
-vec3 env_hit(const render_context& ctx, vec3 dir, bool after_delta, float bsdf_pdf_value) {
+vec3 env_hit(const render_context& ctx, const env_sampler::located& dir, bool after_delta,
+             float bsdf_pdf_value) {
     auto [radiance, light_pdf] = ctx.env.lookup(dir);
     if (after_delta) return radiance;
     return radiance * power_heuristic(bsdf_pdf_value, light_pdf);
@@ -147,10 +148,11 @@ sample_result trace_sample(const render_context& ctx, const trace_options& optio
         // Drawn before tracing, so that the map's memory is on its way during traversal.
         vec2 u_texel = beauty.next2d(), u_point = beauty.next2d();
         ctx.env.prefetch_sample(u_texel);
+        env_sampler::located beyond = ctx.env.locate(r.direction);  // where the ray ends if it escapes
         ++result.rays;
         std::optional<hit> h = ctx.accel.intersect(r);
         if (!h) {
-            result.radiance += throughput * env_hit(ctx, r.direction, after_delta, last_pdf);
+            result.radiance += throughput * env_hit(ctx, beyond, after_delta, last_pdf);
             break;
         }
         vec3 wo = -r.direction;
@@ -190,7 +192,7 @@ sample_result trace_sample(const render_context& ctx, const trace_options& optio
             // The last segment: light straight from the environment, or nothing.
             ++result.rays;
             if (!ctx.accel.occluded(spawn_ray(s.p, s.ng, bs->wi)))
-                result.radiance += throughput * env_hit(ctx, bs->wi, false, bs->pdf);
+                result.radiance += throughput * env_hit(ctx, ctx.env.locate(bs->wi), false, bs->pdf);
             break;
         }
         after_delta = bs->delta;
