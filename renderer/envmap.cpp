@@ -213,7 +213,7 @@ int texel_index(const envmap& env, vec3 d) {
     int w = env.width, h = env.height;
     switch (env.layout) {
         case env_layout::latlong: {
-            float u = 0.5f + std::atan2(d.z, d.x) / (2 * pi);
+            float u = 0.5f + fast_atan2(d.z, d.x) / (2 * pi);
             float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) / pi;
             return to_cell(v, h) * w + to_cell(u, w);
         }

@@ -711,3 +711,17 @@ TEST(envmap, background_angular) {
 
 }  // namespace
 }  // namespace iblab
+
+TEST(envmap, fast_atan2_matches_libm) {
+    iblab::pcg32 rng(5, 6);
+    double worst = 0;
+    for (int i = 0; i < 1000000; ++i) {
+        float y = iblab::to_unit_float(rng.next()) * 2 - 1, x = iblab::to_unit_float(rng.next()) * 2 - 1;
+        worst = std::max(worst, std::abs(double(iblab::fast_atan2(y, x)) - std::atan2(double(y), double(x))));
+    }
+    EXPECT_LT(worst, 4e-7);  // under two float ulps at pi
+    // the axes and the seam exactly as libm has them
+    for (auto [y, x] :
+         {std::pair{0.0f, 1.0f}, {1.0f, 0.0f}, {0.0f, -1.0f}, {-0.0f, -1.0f}, {-1.0f, 0.0f}, {0.0f, 0.0f}})
+        EXPECT_EQ(iblab::fast_atan2(y, x), std::atan2(y, x)) << y << ", " << x;
+}
