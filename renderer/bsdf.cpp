@@ -11,6 +11,13 @@ bool same_side(vec3 a, vec3 b, vec3 n) {
     return dot(a, n) * dot(b, n) > 0;
 }
 
+// The Lambertian lobe is the cosine about the shading normal on wo's side of the surface, as
+// Cycles has it: where the view is below the shading normal but above the triangle, light still
+// comes from the shading normal's hemisphere, less what lies below the triangle.
+vec3 lambert_normal(const surface& s, vec3 wo) {
+    return dot(wo, s.ng) >= 0 ? s.ns : -s.ns;
+}
+
 // GGX reflection in the local frame: f cos_i, and the pdf of visible-normal sampling.
 vec3 ggx_eval(vec3 base_color, float alpha, vec3 wo, vec3 wi) {
     if (wo.z <= 0 || wi.z <= 0) return vec3(0);
@@ -59,8 +66,8 @@ vec3 bsdf_eval(const surface& s, vec3 wo, vec3 wi) {
     if (!same_side(wo, wi, s.ng)) return vec3(0);  // every non-delta lobe only reflects
     switch (s.type) {
         case material_type::lambertian: {
-            float cos_o = dot(wo, s.ns), cos_i = dot(wi, s.ns);
-            return cos_o * cos_i > 0 ? s.base_color * (inv_pi * std::abs(cos_i)) : vec3(0);
+            float cos_i = dot(wi, lambert_normal(s, wo));
+            return cos_i > 0 ? s.base_color * (inv_pi * cos_i) : vec3(0);
         }
         case material_type::glossy: {
             frame f = frame::from_normal(s.ns);
@@ -77,8 +84,8 @@ float bsdf_pdf(const surface& s, vec3 wo, vec3 wi) {
     if (!same_side(wo, wi, s.ng)) return 0;
     switch (s.type) {
         case material_type::lambertian: {
-            float cos_o = dot(wo, s.ns), cos_i = dot(wi, s.ns);
-            return cos_o * cos_i > 0 ? std::abs(cos_i) * inv_pi : 0;
+            float cos_i = dot(wi, lambert_normal(s, wo));
+            return cos_i > 0 ? cos_i * inv_pi : 0;
         }
         case material_type::glossy: {
             frame f = frame::from_normal(s.ns);
@@ -94,7 +101,7 @@ float bsdf_pdf(const surface& s, vec3 wo, vec3 wi) {
 std::optional<bsdf_sample> bsdf_sample_direction(const surface& s, vec3 wo, vec2 u, float u_lobe) {
     switch (s.type) {
         case material_type::lambertian: {
-            frame f = frame::from_normal(dot(wo, s.ns) >= 0 ? s.ns : -s.ns);
+            frame f = frame::from_normal(lambert_normal(s, wo));
             vec3 local = sample_cosine_hemisphere(u);
             vec3 wi = f.to_world(local);
             if (!same_side(wo, wi, s.ng) || local.z <= 0) return std::nullopt;

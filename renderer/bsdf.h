@@ -2,7 +2,9 @@
 // one GGX microfacet lobe for glossy metal. Every sampler has its pdf beside it.
 //
 // Shading normals follow pbrt and Cycles: the BSDF is evaluated in the shading frame, but
-// whether (wo, wi) is a reflection or a transmission is decided by the geometric normal.
+// whether (wo, wi) is a reflection or a transmission is decided by the geometric normal. The
+// Lambertian lobe is the cosine about the shading normal on wo's side of the triangle, as in
+// Cycles (pbrt would also ask wo to be above the shading normal, darkening silhouettes).
 #pragma once
 
 #include <optional>

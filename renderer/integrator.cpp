@@ -53,8 +53,9 @@ vec3 env_hit(const render_context& ctx, const env_sampler::located& dir, bool af
 // (for the irradiances) one environment sample, combined by MIS.
 void first_hit_estimates(const render_context& ctx, const trace_options& options, const surface& s, vec3 wo,
                          sampler& aov, first_hit& out, uint32_t& rays) {
-    vec3 n = dot(wo, s.ns) >= 0 ? s.ns : -s.ns;
-    vec3 ng = dot(n, s.ng) >= 0 ? s.ng : -s.ng;
+    // the shading normal on wo's side of the surface, as the Lambertian lobe uses it
+    vec3 ng = dot(wo, s.ng) >= 0 ? s.ng : -s.ng;
+    vec3 n = dot(wo, s.ng) >= 0 ? s.ns : -s.ns;
     vec3 wc = frame::from_normal(n).to_world(sample_cosine_hemisphere(aov.next2d()));
     float cos_c = dot(wc, n);
     bool wc_above = dot(wc, ng) > 0 && cos_c > 0;  // below the geometric surface: occluded by it
