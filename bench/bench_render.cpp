@@ -1,13 +1,13 @@
 // The path tracer's ray rate against bare Embree traversal of the very same rays, in one run.
 // It renders the default scene, records every ray the renderer traced, replays them through
 // plain rtcIntersect1 / rtcOccluded1 (bvh::replay), and prints both rates and their ratio.
-// Goal: the path tracer reaches at least 60% of the bare rate.
+// Goal: the path tracer reaches at least 60% of the bare rate. BENCH_SCENE=CARD benchmarks
+// another scene card instead of scenes/default.json.
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -23,7 +23,7 @@ struct fixture {
     scene s;
     std::unique_ptr<bvh> accel;
     render_options options;
-    std::vector<std::vector<logged_ray>> rays;  // per recording thread, in the order traced
+    std::vector<std::vector<logged_ray>> rays;  // the recorded stream, in chunks, in the order traced
     size_t ray_count = 0;
     std::vector<double> path_rates, bare_rates;
 
