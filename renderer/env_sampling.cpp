@@ -25,6 +25,10 @@ env_sampler::env_sampler(const envmap& env) : env_(&env) {
             row_solid_angle_.push_back(float(texel_solid_angle(env, row * env.width)));
         for (int row = 0; row <= env.height; ++row)
             row_cos_theta_.push_back(std::cos(pi * float(row) / float(env.height)));
+        for (int row = 0; row < env.height; ++row) {
+            float height = row_cos_theta_[size_t(row)] - row_cos_theta_[size_t(row) + 1];
+            row_well_inside_.push_back(height * 0x1p-8f > 1e-6f && env.width <= 8192);
+        }
     }
 }
 
@@ -37,6 +41,15 @@ std::optional<vec3> env_sampler::point_in_texel(int texel, vec2 u) const {
     float cos_theta = std::clamp(cos0 + (cos1 - cos0) * u.y, -1.0f, 1.0f);
     float sin_theta = std::sqrt(std::max(0.0f, 1 - cos_theta * cos_theta));
     return vec3{sin_theta * std::cos(phi), cos_theta, sin_theta * std::sin(phi)};
+}
+
+bool env_sampler::well_inside(int texel, vec2 u) const {
+    // Lat-long only: a point 2^-8 of the texel from every edge stays in the texel through float
+    // round-off (below 1e-6 rad in phi, rotation included, and below 1e-6 in cos(theta), which
+    // row_well_inside_ checks against the row's height in cos(theta)).
+    constexpr float margin = 0x1p-8f;
+    return env_->layout == env_layout::latlong && row_well_inside_[size_t(texel / env_->width)] &&
+           u.x > margin && u.x < 1 - margin && u.y > margin && u.y < 1 - margin;
 }
 
 float env_sampler::jacobian(int texel, vec3 map_dir) const {
@@ -61,6 +74,10 @@ std::optional<env_sampler::sample_result> env_sampler::sample(vec2 u_texel, vec2
         return wi;
     };
     std::optional<vec3> map_dir = point_in_texel(texel, u_point);
+    if (well_inside(texel, u_point)) {
+        float density = jacobian(texel, *map_dir);
+        return sample_result{world_from_map(*env_, *map_dir), e.radiance, e.probability / density};
+    }
     std::optional<vec3> wi = round_trip(map_dir);
     if (!wi) wi = round_trip(map_dir = texel_point_direction(*env_, texel, u_point));
     if (!wi && env_->rotation_deg != 0) {

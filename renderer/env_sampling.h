@@ -55,6 +55,9 @@ class env_sampler {
   private:
     float jacobian(int texel, vec3 map_dir) const;
     std::optional<vec3> point_in_texel(int texel, vec2 u) const;
+    /// Whether point u of the texel surely looks up the texel itself, so that sample() may skip
+    /// checking it.
+    bool well_inside(int texel, vec2 u) const;
     size_t slot(vec2 u_texel) const { return size_t(u_texel.x * float(slots_.size())); }
 
     // A texel's radiance and probability side by side, so that a lookup reads 16 bytes; the
@@ -74,6 +77,7 @@ class env_sampler {
     std::vector<slot_entry, huge_page_allocator<slot_entry>> slots_;  // a power-of-two count
     // lat-long only: every texel of a row has the same solid angle; the rows' bounding cos(theta)
     std::vector<float> row_solid_angle_, row_cos_theta_;
+    std::vector<bool> row_well_inside_;  // rows tall enough in cos(theta) for well_inside()
 };
 
 }  // namespace iblab

@@ -410,3 +410,24 @@ TEST(env_sampling, chi2_angular) {
 
 }  // namespace
 }  // namespace iblab
+
+namespace iblab {
+namespace {
+
+// Sampling skips its lookup check for points well inside a texel: that must hold on large maps
+// too, where texels are small, and with a rotation.
+TEST(env_sampling, samples_look_up_their_texel_on_a_large_rotated_map) {
+    envmap env = constant_envmap(vec3(1), 4096, 2048);
+    pcg32 values(3, 4);
+    for (vec3& t : env.texels) t = vec3(0.1f + to_unit_float(values.next()));
+    for (float rotation : {37.0f}) {
+        env.rotation_deg = rotation;
+        env_sampler sampler(env);
+        sample_run run = draw_samples(sampler, env, phi_z_grid{8, 8}, 9);
+        EXPECT_EQ(run.failed, 0) << rotation;
+        expect_consistent(run);
+    }
+}
+
+}  // namespace
+}  // namespace iblab
