@@ -74,8 +74,7 @@ vec3 bsdf_eval(const surface& s, vec3 wo, vec3 wi) {
             return ggx_eval(s.base_color, s.alpha, f.to_local(wo), f.to_local(wi));
         }
         case material_type::mirror:
-        case material_type::dielectric:
-            return vec3(0);
+        case material_type::dielectric: return vec3(0);
     }
     return vec3(0);
 }
@@ -92,8 +91,7 @@ float bsdf_pdf(const surface& s, vec3 wo, vec3 wi) {
             return ggx_pdf(s.alpha, f.to_local(wo), f.to_local(wi));
         }
         case material_type::mirror:
-        case material_type::dielectric:
-            return 0;
+        case material_type::dielectric: return 0;
     }
     return 0;
 }

@@ -61,18 +61,12 @@ cube_coords cube_face(vec3 d) {
 
 vec3 cube_direction(int face, float sc, float tc) {
     switch (face) {
-        case 0:
-            return {1, -tc, -sc};
-        case 1:
-            return {-1, -tc, sc};
-        case 2:
-            return {sc, 1, tc};
-        case 3:
-            return {sc, -1, -tc};
-        case 4:
-            return {sc, -tc, 1};
-        default:
-            return {-sc, -tc, -1};
+        case 0: return {1, -tc, -sc};
+        case 1: return {-1, -tc, sc};
+        case 2: return {sc, 1, tc};
+        case 3: return {sc, -1, -tc};
+        case 4: return {sc, -tc, 1};
+        default: return {-sc, -tc, -1};
     }
 }
 
@@ -129,12 +123,9 @@ std::optional<vec3> point_direction(const envmap& env, int texel, vec2 u) {
 
 std::string to_string(env_layout layout) {
     switch (layout) {
-        case env_layout::latlong:
-            return "latlong";
-        case env_layout::cube:
-            return "cube";
-        case env_layout::angular:
-            return "angular";
+        case env_layout::latlong: return "latlong";
+        case env_layout::cube: return "cube";
+        case env_layout::angular: return "angular";
     }
     return "?";
 }
@@ -297,15 +288,13 @@ std::optional<vec3> texel_point_direction(const envmap& env, int texel, vec2 u) 
 float texel_jacobian(const envmap& env, int texel, vec3 d) {
     int w = env.width, h = env.height;
     switch (env.layout) {
-        case env_layout::latlong:
-            return float(texel_solid_angle(env, texel));
+        case env_layout::latlong: return float(texel_solid_angle(env, texel));
         case env_layout::cube: {
             cube_coords c = cube_face(d);
             float r2 = 1 + c.sc * c.sc + c.tc * c.tc;
             return 4.0f / float(w * h) / (r2 * std::sqrt(r2));
         }
-        case env_layout::angular:
-            return 4.0f / float(w * h) * angular_density(d);
+        case env_layout::angular: return 4.0f / float(w * h) * angular_density(d);
     }
     return 0;
 }

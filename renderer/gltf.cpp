@@ -71,20 +71,15 @@ struct loader {
             float* dst = reinterpret_cast<float*>(&result[i]);
             for (int c = 0; c < n; ++c) {
                 switch (v.component_type) {
-                    case TINYGLTF_COMPONENT_TYPE_FLOAT:
-                        std::memcpy(&dst[c], p + 4 * c, 4);
-                        break;
-                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-                        dst[c] = float(p[c]) / 255.0f;
-                        break;
+                    case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&dst[c], p + 4 * c, 4); break;
+                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: dst[c] = float(p[c]) / 255.0f; break;
                     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
                         uint16_t x;
                         std::memcpy(&x, p + 2 * c, 2);
                         dst[c] = float(x) / 65535.0f;
                         break;
                     }
-                    default:
-                        fail(fmt::format("{}: unsupported component type {}", what, v.component_type));
+                    default: fail(fmt::format("{}: unsupported component type {}", what, v.component_type));
                 }
                 if (!std::isfinite(dst[c])) fail(fmt::format("{}: element {} is not finite", what, i));
             }
@@ -98,20 +93,15 @@ struct loader {
         for (size_t i = 0; i < v.count; ++i) {
             const unsigned char* p = v.data + i * v.stride;
             switch (v.component_type) {
-                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-                    result[i] = p[0];
-                    break;
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: result[i] = p[0]; break;
                 case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
                     uint16_t x;
                     std::memcpy(&x, p, 2);
                     result[i] = x;
                     break;
                 }
-                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-                    std::memcpy(&result[i], p, 4);
-                    break;
-                default:
-                    fail(fmt::format("indices: unsupported component type {}", v.component_type));
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&result[i], p, 4); break;
+                default: fail(fmt::format("indices: unsupported component type {}", v.component_type));
             }
         }
         return result;

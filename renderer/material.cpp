@@ -9,10 +9,8 @@ namespace {
 
 int wrap_index(int i, int n, texture::wrap mode) {
     switch (mode) {
-        case texture::wrap::repeat:
-            return ((i % n) + n) % n;
-        case texture::wrap::clamp:
-            return std::clamp(i, 0, n - 1);
+        case texture::wrap::repeat: return ((i % n) + n) % n;
+        case texture::wrap::clamp: return std::clamp(i, 0, n - 1);
         case texture::wrap::mirrored_repeat: {
             int period = 2 * n, k = ((i % period) + period) % period;
             return k < n ? k : period - 1 - k;
@@ -38,14 +36,10 @@ vec3 sample_texture(const texture& tex, vec2 uv) {
 
 std::string to_string(material_type type) {
     switch (type) {
-        case material_type::lambertian:
-            return "lambertian";
-        case material_type::mirror:
-            return "mirror";
-        case material_type::dielectric:
-            return "dielectric";
-        case material_type::glossy:
-            return "glossy";
+        case material_type::lambertian: return "lambertian";
+        case material_type::mirror: return "mirror";
+        case material_type::dielectric: return "dielectric";
+        case material_type::glossy: return "glossy";
     }
     return "?";
 }

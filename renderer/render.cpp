@@ -58,20 +58,13 @@ std::string format_duration(double seconds) {
 
 std::string to_string(aov_kind kind) {
     switch (kind) {
-        case aov_kind::albedo:
-            return "albedo";
-        case aov_kind::normal:
-            return "normal";
-        case aov_kind::depth:
-            return "depth";
-        case aov_kind::ao:
-            return "ao";
-        case aov_kind::irradiance:
-            return "irradiance";
-        case aov_kind::visible_irradiance:
-            return "visible_irradiance";
-        case aov_kind::variance:
-            return "variance";
+        case aov_kind::albedo: return "albedo";
+        case aov_kind::normal: return "normal";
+        case aov_kind::depth: return "depth";
+        case aov_kind::ao: return "ao";
+        case aov_kind::irradiance: return "irradiance";
+        case aov_kind::visible_irradiance: return "visible_irradiance";
+        case aov_kind::variance: return "variance";
     }
     return "?";
 }
@@ -178,26 +171,13 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
                                     for (int c = 0; c < 3; ++c) sums[p * 3 + size_t(c)] += double(v[c]);
                                 };
                                 switch (options.aovs[l]) {
-                                    case aov_kind::albedo:
-                                        add(f.albedo);
-                                        break;
-                                    case aov_kind::normal:
-                                        add(f.normal);
-                                        break;
-                                    case aov_kind::irradiance:
-                                        add(f.irradiance);
-                                        break;
-                                    case aov_kind::visible_irradiance:
-                                        add(f.visible_irradiance);
-                                        break;
-                                    case aov_kind::depth:
-                                        sums[p] += double(f.depth);
-                                        break;
-                                    case aov_kind::ao:
-                                        sums[p] += double(f.ao);
-                                        break;
-                                    case aov_kind::variance:
-                                        break;
+                                    case aov_kind::albedo: add(f.albedo); break;
+                                    case aov_kind::normal: add(f.normal); break;
+                                    case aov_kind::irradiance: add(f.irradiance); break;
+                                    case aov_kind::visible_irradiance: add(f.visible_irradiance); break;
+                                    case aov_kind::depth: sums[p] += double(f.depth); break;
+                                    case aov_kind::ao: sums[p] += double(f.ao); break;
+                                    case aov_kind::variance: break;
                                 }
                             }
                         }

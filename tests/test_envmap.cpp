@@ -41,18 +41,12 @@ vec3 latlong_direction(double u, double v) {
 vec3 cube_direction(int face, double s, double t) {
     double sc = 2 * s - 1, tc = 2 * t - 1;
     switch (face) {
-        case 0:
-            return normalize(to_vec3(1, -tc, -sc));  // sc = -z, tc = -y
-        case 1:
-            return normalize(to_vec3(-1, -tc, sc));  // sc = +z, tc = -y
-        case 2:
-            return normalize(to_vec3(sc, 1, tc));  // sc = +x, tc = +z
-        case 3:
-            return normalize(to_vec3(sc, -1, -tc));  // sc = +x, tc = -z
-        case 4:
-            return normalize(to_vec3(sc, -tc, 1));  // sc = +x, tc = -y
-        default:
-            return normalize(to_vec3(-sc, -tc, -1));  // sc = -x, tc = -y
+        case 0: return normalize(to_vec3(1, -tc, -sc));    // sc = -z, tc = -y
+        case 1: return normalize(to_vec3(-1, -tc, sc));    // sc = +z, tc = -y
+        case 2: return normalize(to_vec3(sc, 1, tc));      // sc = +x, tc = +z
+        case 3: return normalize(to_vec3(sc, -1, -tc));    // sc = +x, tc = -z
+        case 4: return normalize(to_vec3(sc, -tc, 1));     // sc = +x, tc = -y
+        default: return normalize(to_vec3(-sc, -tc, -1));  // sc = -x, tc = -y
     }
 }
 
@@ -340,16 +334,11 @@ TEST(envmap, lookup_never_out_of_range) {
     auto component = [&] {
         // mostly ordinary values, often exact 0, -0, +-1 or tiny ones
         switch (rng.next() % 6) {
-            case 0:
-                return 0.0f;
-            case 1:
-                return -0.0f;
-            case 2:
-                return rng.next() % 2 ? 1.0f : -1.0f;
-            case 3:
-                return (rng.next() % 2 ? 1e-7f : -1e-7f) * to_unit_float(rng.next());
-            default:
-                return 2 * to_unit_float(rng.next()) - 1;
+            case 0: return 0.0f;
+            case 1: return -0.0f;
+            case 2: return rng.next() % 2 ? 1.0f : -1.0f;
+            case 3: return (rng.next() % 2 ? 1e-7f : -1e-7f) * to_unit_float(rng.next());
+            default: return 2 * to_unit_float(rng.next()) - 1;
         }
     };
     for (envmap env : {indexed_map(env_layout::latlong, 16, 8), indexed_map(env_layout::cube, 4, 4),
@@ -605,12 +594,8 @@ envmap direction_map(env_layout layout, int n) {
             for (int i = 0; i < w; ++i) {
                 double s = (i + 0.5) / w, t = (j + 0.5) / h;
                 switch (layout) {
-                    case env_layout::latlong:
-                        env.texels.push_back(encode(latlong_direction(s, t)));
-                        break;
-                    case env_layout::cube:
-                        env.texels.push_back(encode(cube_direction(f, s, t)));
-                        break;
+                    case env_layout::latlong: env.texels.push_back(encode(latlong_direction(s, t))); break;
+                    case env_layout::cube: env.texels.push_back(encode(cube_direction(f, s, t))); break;
                     case env_layout::angular: {
                         double a = 2 * s - 1, b = 1 - 2 * t;
                         // outside the disk: never looked up, black
@@ -626,12 +611,9 @@ envmap direction_map(env_layout layout, int n) {
 // The largest angle from a texel's centre to its corners, bounded for the whole map.
 double texel_radius(const envmap& env) {
     switch (env.layout) {
-        case env_layout::latlong:
-            return std::hypot(pi_d / env.height, 2 * pi_d / env.width) / 2;
-        case env_layout::cube:
-            return std::sqrt(2.0) / env.width;  // 2 / n wide at a face centre
-        case env_layout::angular:
-            return std::sqrt(2.0) * pi_d / env.width;  // pi (2 / n) at most
+        case env_layout::latlong: return std::hypot(pi_d / env.height, 2 * pi_d / env.width) / 2;
+        case env_layout::cube: return std::sqrt(2.0) / env.width;            // 2 / n wide at a face centre
+        case env_layout::angular: return std::sqrt(2.0) * pi_d / env.width;  // pi (2 / n) at most
     }
     return 0;
 }
