@@ -33,8 +33,6 @@ void render_command(const render_command_options& options) {
     const std::string& output = options.output;
     fs::path out_path(output);
     if (out_path.extension() != ".exr") throw error(output, "the output must be an .exr file");
-    if (!out_path.parent_path().empty() && !fs::is_directory(out_path.parent_path()))
-        fs::create_directories(out_path.parent_path());
     scene s = load_scene(options.scene);
     bvh accel(s);
     render_result result = render(s, accel, options.render);
@@ -84,6 +82,8 @@ void render_command(const render_command_options& options) {
         {"layers", "beauty in R, G, B; extra layers as <layer>.R/G/B, or <layer>.Y for depth and ao"},
     };
 
+    if (!out_path.parent_path().empty() && !fs::is_directory(out_path.parent_path()))
+        fs::create_directories(out_path.parent_path());
     std::string json_path = output + ".json";
     std::string png_path = out_path.replace_extension(".png").string();
     std::string exr_tmp = temporary_path(output), json_tmp = temporary_path(json_path),
