@@ -268,8 +268,7 @@ void expect_clean_failure(const std::string& args, const std::string& names, con
     // one line of error (warnings may come before it)
     size_t error_at = r.err.find("iblab: error: ");
     EXPECT_EQ(std::count(r.err.begin() + long(error_at), r.err.end(), '\n'), 1) << r.err;
-    for (const char* f : {"out/x.exr", "out/x.exr.json", "out/x.png"})
-        EXPECT_FALSE(fs::exists(dir.file(f))) << f;
+    EXPECT_FALSE(fs::exists(dir.file("out"))) << "the output folder was made for nothing";
 }
 
 TEST(bad_input, missing_scene_file) {
