@@ -11,6 +11,10 @@ import json
 import math
 import os
 import struct
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from gltf_file import read_gltf  # noqa: E402
 
 SCENES = os.path.dirname(os.path.abspath(__file__))
 COMPONENTS = {5120: "b", 5121: "B", 5122: "h", 5123: "H", 5125: "I", 5126: "f"}
@@ -55,24 +59,6 @@ def node_matrix(node):
     return [[rot[r][c] * s[c] for c in range(3)] + [t[r]] for r in range(3)] + [[0.0, 0.0, 0.0, 1.0]]
 
 
-def read_glb(path):
-    """Return (JSON document, BIN chunk bytes) of a .glb file."""
-    with open(path, "rb") as f:
-        data = f.read()
-    magic, version, length = struct.unpack_from("<4sII", data, 0)
-    assert magic == b"glTF" and version == 2 and length == len(data), path
-    doc, binary, pos = None, b"", 12
-    while pos < length:
-        chunk_length, chunk_type = struct.unpack_from("<I4s", data, pos)
-        chunk = data[pos + 8:pos + 8 + chunk_length]
-        if chunk_type == b"JSON":
-            doc = json.loads(chunk)
-        elif chunk_type == b"BIN\0":
-            binary = chunk
-        pos += 8 + chunk_length
-    return doc, binary
-
-
 def read_accessor(doc, binary, index):
     """An accessor's elements as tuples, honouring byteOffset, byteStride and componentType."""
     acc = doc["accessors"][index]
@@ -87,7 +73,7 @@ def read_accessor(doc, binary, index):
 
 def load_mesh(path):
     """All triangles of a .glb's default scene, node transforms applied, as one mesh."""
-    doc, binary = read_glb(path)
+    doc, binary = read_gltf(path)
     mesh = {"positions": [], "normals": [], "indices": []}
 
     def visit(node_index, parent):

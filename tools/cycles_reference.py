@@ -41,6 +41,9 @@ import tempfile
 import bpy
 from mathutils import Matrix
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from gltf_file import read_gltf  # noqa: E402
+
 # glTF (Y up) to Blender (Z up), as the importer does: (x, y, z) -> (x, -z, y).
 Y_UP_TO_Z_UP = Matrix(((1, 0, 0, 0), (0, 0, -1, 0), (0, 1, 0, 0), (0, 0, 0, 1)))
 MATERIAL_PREFIX = "iblab_material_"
@@ -101,25 +104,6 @@ def load_card(args):
     if not env["file"]:
         fail("no environment map: give a card with one or --env")
     return gltf, env, camera, args.width or width, args.height or height
-
-
-def read_gltf(path):
-    """(JSON document, BIN chunk or None) of a .gltf or .glb."""
-    with open(path, "rb") as f:
-        data = f.read()
-    if data[:4] != b"glTF":
-        return json.loads(data.decode("utf-8")), None
-    _, _, length = struct.unpack_from("<4sII", data, 0)
-    doc, binary, pos = None, None, 12
-    while pos < length:
-        chunk_length, chunk_type = struct.unpack_from("<I4s", data, pos)
-        chunk = data[pos + 8:pos + 8 + chunk_length]
-        if chunk_type == b"JSON":
-            doc = json.loads(chunk)
-        elif chunk_type == b"BIN\0":
-            binary = chunk
-        pos += 8 + chunk_length
-    return doc, binary
 
 
 def write_tagged_copy(path, doc, binary, directory):
