@@ -6,8 +6,13 @@ namespace {
 
 std::vector<double> texel_weights(const envmap& env) {
     std::vector<double> weights(size_t(env.texel_count()));
-    for (int i = 0; i < env.texel_count(); ++i)
-        weights[size_t(i)] = double(average(env.texels[size_t(i)])) * texel_solid_angle(env, i);
+    double row_solid_angle = 0;  // lat-long: the same along a row
+    for (int i = 0; i < env.texel_count(); ++i) {
+        bool same_row = env.layout == env_layout::latlong && i % env.width != 0;
+        double solid_angle = same_row ? row_solid_angle : texel_solid_angle(env, i);
+        row_solid_angle = solid_angle;
+        weights[size_t(i)] = double(average(env.texels[size_t(i)])) * solid_angle;
+    }
     return weights;
 }
 
