@@ -29,6 +29,7 @@ foreach(property INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTOR
 endforeach()
 
 add_subdirectory(renderer)
+add_subdirectory(approx)
 add_subdirectory(cli)
 
 enable_testing()

@@ -2,7 +2,9 @@
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 
+#include "approx/irradiance_command.h"
 #include "renderer/error.h"
 #include "renderer/render_command.h"
 #include "version.h"
@@ -44,6 +46,39 @@ void add_render(CLI::App& app, iblab::render_command_options& o, std::string& in
     render->add_flag("-q,--quiet", o.render.quiet, "No progress line");
 }
 
+struct irradiance_args {
+    iblab::irradiance_options options;
+    std::string method = "sh9", window = "none", size = "128x64";
+};
+
+void add_irradiance(CLI::App& app, irradiance_args& a) {
+    CLI::App* irr = app.add_subcommand("irradiance", "Irradiance environment map (9-term SH or convolution)");
+    irr->add_option("map", a.options.input, "Environment map (lat-long, cube or angular)")->required();
+    irr->add_option("--format", a.options.format, "auto, latlong, cube or angular")->capture_default_str();
+    irr->add_option("--method", a.method, "sh9 (Ramamoorthi-Hanrahan) or convolve (the reference)")
+        ->check(CLI::IsMember({"sh9", "convolve"}))
+        ->capture_default_str();
+    irr->add_option("--window", a.window, "SH ringing window: none, hann, lanczos, non-negative")
+        ->check(CLI::IsMember({"none", "hann", "lanczos", "non-negative"}))
+        ->capture_default_str();
+    irr->add_option("--size", a.size, "Output lat-long size WxH")->capture_default_str();
+    irr->add_option("-o,--output", a.options.output, "Output EXR; also writes OUTPUT.json")
+        ->capture_default_str();
+}
+
+void run_irradiance(irradiance_args& a) {
+    using iblab::sh_window;
+    a.options.method =
+        a.method == "convolve" ? iblab::irradiance_method::convolve : iblab::irradiance_method::sh9;
+    a.options.window = a.window == "hann"           ? sh_window::hann
+                       : a.window == "lanczos"      ? sh_window::lanczos
+                       : a.window == "non-negative" ? sh_window::non_negative
+                                                    : sh_window::none;
+    if (std::sscanf(a.size.c_str(), "%dx%d", &a.options.width, &a.options.height) != 2)
+        throw iblab::error("--size", "expected WxH, e.g. 128x64, not '" + a.size + "'");
+    iblab::irradiance_command(a.options);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -53,6 +88,8 @@ int main(int argc, char** argv) {
     iblab::render_command_options render_options;
     std::string integrator = "path", aovs;
     add_render(app, render_options, integrator, aovs);
+    irradiance_args irradiance;
+    add_irradiance(app, irradiance);
     CLI11_PARSE(app, argc, argv);
     try {
         if (app.got_subcommand("render")) {
@@ -63,6 +100,8 @@ int main(int argc, char** argv) {
             if (render_options.render.time_budget > 0 && !spp_given)
                 render_options.render.spp = std::numeric_limits<int>::max();
             iblab::render_command(render_options);
+        } else if (app.got_subcommand("irradiance")) {
+            run_irradiance(irradiance);
         }
     } catch (const std::exception& e) {
         fmt::print(stderr, "iblab: error: {}\n", e.what());

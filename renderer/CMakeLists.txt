@@ -5,8 +5,7 @@ add_library(iblab_renderer
   integrator.cpp material.cpp math.cpp render.cpp render_command.cpp rng.cpp sampling.cpp
   scene_card.cpp)
 target_include_directories(iblab_renderer
-  PUBLIC ${PROJECT_SOURCE_DIR}
-  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(iblab_renderer
   PUBLIC fmt::fmt TBB::tbb
   PRIVATE embree OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)

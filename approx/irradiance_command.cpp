@@ -1,0 +1,98 @@
+#include "approx/irradiance_command.h"
+
+#include <fmt/core.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "approx/irradiance_convolve.h"
+#include "renderer/error.h"
+#include "renderer/image.h"
+#include "renderer/render_command.h"
+#include "version.h"
+
+namespace iblab {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void irradiance_command(const irradiance_options& options) {
+    namespace fs = std::filesystem;
+    if (fs::path(options.output).extension() != ".exr")
+        throw error(options.output, "the output must be an .exr file");
+    if (options.width < 2 || options.height < 1 || options.width > 16384 || options.height > 8192)
+        throw error("--size", fmt::format("{}x{} is out of range", options.width, options.height));
+    envmap env = load_envmap(options.input, options.format);
+
+    auto start = std::chrono::steady_clock::now();
+    sh9 light = project_sh9(env);
+    double projection_seconds = seconds_since(start);
+    std::array<float, 3> window = sh9_window_weights(light, options.window);
+
+    start = std::chrono::steady_clock::now();
+    envmap irradiance;
+    if (options.method == irradiance_method::convolve) {
+        irradiance = convolve_irradiance(env, options.width, options.height);
+    } else {
+        irradiance = constant_envmap(vec3(0), options.width, options.height);
+        for (int t = 0; t < irradiance.texel_count(); ++t)
+            irradiance.texels[size_t(t)] =
+                sh9_irradiance(light, *texel_point_direction(irradiance, t, {0.5f, 0.5f}), window);
+    }
+    double map_seconds = seconds_since(start);
+
+    image out(options.width, options.height, 3);
+    float lowest = INFINITY;
+    size_t negative = 0;
+    for (size_t t = 0; t < irradiance.texels.size(); ++t) {
+        vec3 e = irradiance.texels[t];
+        lowest = std::min(lowest, std::min(e.x, std::min(e.y, e.z)));
+        negative += e.x < 0 || e.y < 0 || e.z < 0;
+        for (int c = 0; c < 3; ++c) out.data[t * 3 + size_t(c)] = e[c];
+    }
+
+    nlohmann::json coefficients = nlohmann::json::array();
+    for (vec3 c : light.coefficients) coefficients.push_back({c.x, c.y, c.z});
+    nlohmann::json info = {
+        {"program", "iblab irradiance"},
+        {"version", IBLAB_VERSION},
+        {"input", options.input},
+        {"input_layout", to_string(env.layout)},
+        {"method", options.method == irradiance_method::sh9 ? "sh9" : "convolve"},
+        {"window", to_string(options.window)},
+        {"window_weights", window},
+        {"output_layout", "latlong"},
+        {"width", options.width},
+        {"height", options.height},
+        {"sh9", coefficients},
+        {"basis", sh9_basis_name},
+        {"min_value", lowest},
+        {"negative_fraction", double(negative) / double(irradiance.texels.size())},
+        {"seconds_sh_projection", projection_seconds},
+        {options.method == irradiance_method::sh9 ? "seconds_sh_evaluation" : "seconds_convolution",
+         map_seconds},
+    };
+
+    std::string json_path = options.output + ".json";
+    std::string exr_tmp = temporary_path(options.output), json_tmp = temporary_path(json_path);
+    try {
+        if (auto parent = fs::path(options.output).parent_path(); !parent.empty())
+            fs::create_directories(parent);
+        write_exr(exr_tmp, {{"", &out}});
+        std::ofstream(json_tmp) << info.dump(2) << "\n";
+        fs::rename(exr_tmp, options.output);
+        fs::rename(json_tmp, json_path);
+    } catch (...) {
+        for (const std::string& tmp : {exr_tmp, json_tmp}) fs::remove(tmp);
+        throw;
+    }
+}
+
+}  // namespace iblab

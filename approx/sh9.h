@@ -1,0 +1,46 @@
+// Ramamoorthi and Hanrahan's (2001) irradiance environment map: the environment projected onto
+// 9 real spherical harmonics (CONVENTIONS.md section 3), and irradiance from their formula.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "renderer/envmap.h"
+
+namespace iblab {
+
+/// The basis of CONVENTIONS.md section 3, in its order: l = 0; l = 1, m = -1, 0, 1; l = 2, m = -2..2.
+std::array<float, 9> sh9_basis(vec3 d);
+inline constexpr const char* sh9_basis_name =
+    "real SH, no Condon-Shortley phase, Ramamoorthi-Hanrahan z-up frame mapped by (x_RH, y_RH, z_RH) = (z, "
+    "x, y): "
+    "0.282095; 0.488603 x, 0.488603 y, 0.488603 z; 1.092548 zx, 1.092548 xy, 0.315392 (3y^2 - 1), 1.092548 "
+    "yz, "
+    "0.546274 (z^2 - x^2)";
+
+/// Band of coefficient k: 0, 1, 1, 1, 2, 2, 2, 2, 2.
+inline int sh9_band(int k) {
+    return k == 0 ? 0 : (k < 4 ? 1 : 2);
+}
+
+struct sh9 {
+    std::array<vec3, 9> coefficients{};  // L_lm = integral of L(w) Y_lm(w) dw, per channel
+};
+
+/// Projects a map texel by texel with exact texel solid angles, Y averaged over 2 x 2 points
+/// of each texel (exact for a lat-long map's basis integrals).
+sh9 project_sh9(const envmap& env);
+
+/// E(n) = sum over l, m of A_l L_lm Y_lm(n), A_0 = pi, A_1 = 2 pi / 3, A_2 = pi / 4, each band
+/// also scaled by window[l].
+vec3 sh9_irradiance(const sh9& light, vec3 n, std::array<float, 3> window = {1, 1, 1});
+
+/// Band windows against ringing (Sloan 2008, "Stupid Spherical Harmonics Tricks").
+enum class sh_window { none, hann, lanczos, non_negative };
+std::string to_string(sh_window window);
+
+/// The window's weights per band. non_negative: the mildest Hann-shaped window, w_l =
+/// (1 + cos(pi l / h)) / 2 with the largest h, under which E is nowhere negative.
+std::array<float, 3> sh9_window_weights(const sh9& light, sh_window window);
+
+}  // namespace iblab

@@ -1,0 +1,199 @@
+// Irradiance environment maps: the 9-term SH of Ramamoorthi and Hanrahan against closed forms
+// and their known ringing, and the brute-force convolution against closed forms.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "approx/irradiance_command.h"
+#include "approx/irradiance_convolve.h"
+#include "approx/sh9.h"
+#include "renderer/image.h"
+
+namespace iblab {
+namespace {
+
+// Each texel holds the exact mean of L = a + b w.y over it (y is uniform in z within a row).
+envmap linear_envmap(float a, float b, int width = 256, int height = 128) {
+    envmap env = constant_envmap(vec3(1), width, height);
+    for (int row = 0; row < height; ++row) {
+        float y0 = std::cos(pi * float(row) / float(height)),
+              y1 = std::cos(pi * float(row + 1) / float(height));
+        for (int col = 0; col < width; ++col)
+            env.texels[size_t(row * width + col)] = vec3(a + b * (y0 + y1) / 2);
+    }
+    return env;
+}
+
+// A single lit texel of radiance 1, centred on the equator at +X in a fine map: a sun.
+envmap sun_envmap(int width = 1024, int height = 512) {
+    envmap env = constant_envmap(vec3(0), width, height);
+    env.texels[size_t((height / 2) * width + width / 2)] = vec3(1);
+    return env;
+}
+
+std::vector<vec3> test_normals() {
+    std::vector<vec3> normals;
+    for (int i = 0; i < 200; ++i) {
+        float y = 1 - 2 * (float(i) + 0.5f) / 200, r = std::sqrt(1 - y * y), phi = float(i) * 2.39996323f;
+        normals.push_back({r * std::cos(phi), y, r * std::sin(phi)});
+    }
+    return normals;
+}
+
+TEST(sh9, basis_is_orthonormal) {
+    // integral of Y_i Y_j over the sphere, by a fine lat-long quadrature
+    envmap grid = constant_envmap(vec3(1), 512, 256);
+    std::array<std::array<double, 9>, 9> gram{};
+    for (int t = 0; t < grid.texel_count(); ++t) {
+        std::array<float, 9> y = sh9_basis(*texel_point_direction(grid, t, {0.5f, 0.5f}));
+        double w = texel_solid_angle(grid, t);
+        for (int i = 0; i < 9; ++i)
+            for (int j = 0; j < 9; ++j)
+                gram[size_t(i)][size_t(j)] += double(y[size_t(i)]) * double(y[size_t(j)]) * w;
+    }
+    for (int i = 0; i < 9; ++i)
+        for (int j = 0; j < 9; ++j)
+            EXPECT_NEAR(gram[size_t(i)][size_t(j)], i == j ? 1 : 0, 2e-4) << i << ", " << j;
+}
+
+TEST(sh9, constant_environment_gives_l00_3_5449_and_pi) {
+    sh9 light = project_sh9(constant_envmap(vec3(1), 64, 32));
+    EXPECT_NEAR(light.coefficients[0].x, 3.5449, 1e-4);  // 4 pi * 0.282095
+    for (int k = 1; k < 9; ++k) EXPECT_NEAR(light.coefficients[size_t(k)].x, 0, 1e-5) << k;
+    for (vec3 n : test_normals()) EXPECT_NEAR(sh9_irradiance(light, n).x, pi, 1e-4);
+}
+
+TEST(sh9, linear_environment_is_reproduced_exactly) {
+    // L = 1 + 0.5 w.y: E(n) = pi (1 + n.y / 3); bands 0 and 1 hold it all.
+    envmap env = linear_envmap(1, 0.5f);
+    sh9 light = project_sh9(env);
+    // the map's own L_1,0: each texel's value times the integral of 0.488603 y over the texel,
+    // (2 pi / W) (z1^2 - z0^2) / 2 (close to 0.5 * 0.488603 * 4 pi / 3 = 1.0233)
+    double expected = 0;
+    for (int row = 0; row < env.height; ++row) {
+        double z0 = std::cos(double(pi) * row / env.height),
+               z1 = std::cos(double(pi) * (row + 1) / env.height);
+        expected += double(env.texels[size_t(row * env.width)].x) * 0.488603 * 2 * double(pi) *
+                    (z0 * z0 - z1 * z1) / 2;
+    }
+    EXPECT_NEAR(light.coefficients[2].x, expected, 1e-5);
+    EXPECT_NEAR(light.coefficients[2].x, 0.5 * 0.488603 * 4 * double(pi) / 3, 2e-4);
+    for (int k : {1, 3, 4, 5, 6, 7, 8}) EXPECT_NEAR(light.coefficients[size_t(k)].x, 0, 1e-4) << k;
+    for (vec3 n : test_normals())
+        EXPECT_NEAR(sh9_irradiance(light, n).x, pi * (1 + n.y / 3), 2e-4 * double(pi)) << n.y;
+}
+
+TEST(sh9, a_sun_shows_the_known_ringing) {
+    // For a delta light the 9 terms give E(theta) / peak = 1/4 + cos/2 + 5/32 (3 cos^2 - 1):
+    // 3/32 = 9.4% at the terminator, a minimum of -4.0% at 122.2 degrees.
+    envmap env = sun_envmap();
+    double omega = texel_solid_angle(env, (env.height / 2) * env.width + env.width / 2);
+    sh9 light = project_sh9(env);
+    auto relative = [&](float theta_deg) {
+        float t = theta_deg * pi / 180;
+        return double(sh9_irradiance(light, {std::cos(t), std::sin(t), 0}).x) / omega;
+    };
+    EXPECT_NEAR(relative(0), 1.0625, 2e-3);
+    EXPECT_NEAR(relative(90), 0.09375, 2e-3);
+    double lowest = 1, at = 0;
+    for (float theta = 90; theta <= 180; theta += 0.1f)
+        if (relative(theta) < lowest) lowest = relative(theta), at = theta;
+    EXPECT_NEAR(lowest, -0.0396, 2e-3);
+    EXPECT_NEAR(at, 122.2, 0.5);
+}
+
+TEST(sh9, windows_that_promise_non_negative_keep_it) {
+    sh9 light = project_sh9(sun_envmap(256, 128));
+    std::array<float, 3> none = sh9_window_weights(light, sh_window::none);
+    std::array<float, 3> mild = sh9_window_weights(light, sh_window::non_negative);
+    float worst_none = INFINITY, worst_mild = INFINITY;
+    for (vec3 n : test_normals()) {
+        worst_none = std::min(worst_none, sh9_irradiance(light, n, none).x);
+        worst_mild = std::min(worst_mild, sh9_irradiance(light, n, mild).x);
+    }
+    EXPECT_LT(worst_none, 0);
+    EXPECT_GE(worst_mild, -1e-6f);
+    // and it is the mildest such window of its family: 1% wider goes negative
+    float width = pi / std::acos(2 * mild[1] - 1);
+    std::array<float, 3> wider;
+    for (int l = 0; l < 3; ++l) wider[size_t(l)] = 0.5f * (1 + std::cos(pi * float(l) / (1.01f * width)));
+    float worst_wider = INFINITY;
+    for (vec3 n : test_normals()) worst_wider = std::min(worst_wider, sh9_irradiance(light, n, wider).x);
+    EXPECT_LT(worst_wider, 0);
+    // the standard windows damp bands 1 and 2
+    std::array<float, 3> hann = sh9_window_weights(light, sh_window::hann);
+    EXPECT_FLOAT_EQ(hann[0], 1);
+    EXPECT_NEAR(hann[1], 0.75, 1e-6);
+    EXPECT_NEAR(hann[2], 0.25, 1e-6);
+}
+
+TEST(convolve, matches_closed_forms) {
+    // constant: pi; linear: pi (1 + n.y / 3); a cosine lobe L = max(0, w.y): E(+Y) = 2 pi / 3,
+    // E(-Y) = 0, E(horizontal) = 1/2 * integral over the overlap... checked at the poles.
+    envmap constant = constant_envmap(vec3(1), 128, 64);
+    envmap linear = linear_envmap(1, 0.5f, 128, 64);
+    envmap lobe = linear_envmap(0, 1, 128, 64);
+    for (vec3& t : lobe.texels) t = vec3(std::max(0.0f, t.x));
+    for (vec3 n : test_normals()) {
+        EXPECT_NEAR(convolved_irradiance(constant, n).x, pi, 0.005 * double(pi));
+        EXPECT_NEAR(convolved_irradiance(linear, n).x, pi * (1 + n.y / 3), 0.005 * double(pi));
+    }
+    EXPECT_NEAR(convolved_irradiance(lobe, {0, 1, 0}).x, 2 * pi / 3, 0.005 * 2 * double(pi) / 3);
+    EXPECT_NEAR(convolved_irradiance(lobe, {0, -1, 0}).x, 0, 1e-6);
+    // the map form agrees with the pointwise one
+    envmap map = convolve_irradiance(linear, 16, 8);
+    for (int t = 0; t < map.texel_count(); ++t) {
+        vec3 n = *texel_point_direction(map, t, {0.5f, 0.5f});
+        EXPECT_NEAR(map.texels[size_t(t)].x, pi * (1 + n.y / 3), 0.005 * double(pi));
+    }
+}
+
+TEST(convolve, agrees_with_sh9_where_the_light_is_smooth) {
+    // a linear environment lives in bands 0 and 1: the two methods must agree
+    envmap linear = linear_envmap(2, -1.5f, 64, 32);
+    sh9 light = project_sh9(linear);
+    for (vec3 n : test_normals())
+        EXPECT_NEAR(convolved_irradiance(linear, n).x, sh9_irradiance(light, n).x, 0.005 * 2 * double(pi));
+}
+
+}  // namespace
+}  // namespace iblab
+
+namespace iblab {
+namespace {
+
+TEST(irradiance_command, writes_the_map_and_the_coefficients) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / ("iblab_irradiance_" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    image sun(64, 32, 3);
+    sun.at(32, 16, 0) = sun.at(32, 16, 1) = sun.at(32, 16, 2) = 1000;
+    write_exr((dir / "sun.exr").string(), {{"", &sun}});
+    irradiance_options options;
+    options.input = (dir / "sun.exr").string();
+    options.width = 32;
+    options.height = 16;
+    options.output = (dir / "irr.exr").string();
+    irradiance_command(options);
+    image irr = read_image(options.output);
+    EXPECT_EQ(irr.width, 32);
+    std::ifstream in(options.output + ".json");
+    nlohmann::json info = nlohmann::json::parse(in);
+    ASSERT_EQ(info["sh9"].size(), 9u);
+    for (const auto& triple : info["sh9"]) EXPECT_EQ(triple.size(), 3u);
+    EXPECT_LT(info["min_value"].get<double>(), 0);  // the sun rings
+    EXPECT_GT(info["negative_fraction"].get<double>(), 0.1);
+    EXPECT_TRUE(info.contains("basis"));
+    // the non-negative window removes the negative lobe
+    options.window = sh_window::non_negative;
+    irradiance_command(options);
+    std::ifstream again(options.output + ".json");
+    EXPECT_GE(nlohmann::json::parse(again)["min_value"].get<double>(), -1e-3);
+    fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace iblab
