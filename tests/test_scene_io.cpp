@@ -339,3 +339,25 @@ TEST(cli, render_writes_image_json_and_preview) {
 
 }  // namespace
 }  // namespace iblab
+
+namespace iblab {
+namespace {
+
+TEST(texture, uv_origin_is_the_top_left_of_the_image) {
+    // glTF: uv (0, 0) is the first pixel of the image's first (top) row
+    texture tex;
+    tex.width = tex.height = 2;
+    tex.texels = {
+        {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};  // top-left, top-right, bottom-left, bottom-right
+    tex.wrap_s = tex.wrap_t = texture::wrap::clamp;
+    EXPECT_FLOAT_EQ(sample_texture(tex, {0.25f, 0.25f}).x, 1);
+    EXPECT_FLOAT_EQ(sample_texture(tex, {0.75f, 0.25f}).y, 1);
+    EXPECT_FLOAT_EQ(sample_texture(tex, {0.25f, 0.75f}).z, 1);
+    // halfway between texel centres: the bilinear mean
+    EXPECT_FLOAT_EQ(sample_texture(tex, {0.5f, 0.25f}).x, 0.5f);
+    tex.wrap_s = texture::wrap::repeat;
+    EXPECT_FLOAT_EQ(sample_texture(tex, {1.25f, 0.25f}).x, 1);
+}
+
+}  // namespace
+}  // namespace iblab
