@@ -4,13 +4,12 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "approx/irradiance_convolve.h"
 #include "renderer/error.h"
 #include "renderer/image.h"
-#include "renderer/render_command.h"
+#include "renderer/output_files.h"
 #include "version.h"
 
 namespace iblab {
@@ -80,19 +79,12 @@ void irradiance_command(const irradiance_options& options) {
          map_seconds},
     };
 
-    std::string json_path = options.output + ".json";
-    std::string exr_tmp = temporary_path(options.output), json_tmp = temporary_path(json_path);
-    try {
-        if (auto parent = fs::path(options.output).parent_path(); !parent.empty())
-            fs::create_directories(parent);
-        write_exr(exr_tmp, {{"", &out}});
-        std::ofstream(json_tmp) << info.dump(2) << "\n";
-        fs::rename(exr_tmp, options.output);
-        fs::rename(json_tmp, json_path);
-    } catch (...) {
-        for (const std::string& tmp : {exr_tmp, json_tmp}) fs::remove(tmp);
-        throw;
-    }
+    write_outputs(
+        {{options.output,
+          [&](const std::string& p) {
+              write_exr(p, {{"", &out}});
+          }},
+         {options.output + ".json", [&](const std::string& p) { write_text(p, info.dump(2) + "\n"); }}});
 }
 
 }  // namespace iblab

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "approx/envconvert.h"
 #include "approx/irradiance_command.h"
 #include "renderer/error.h"
 #include "renderer/render_command.h"
@@ -79,6 +80,39 @@ void run_irradiance(irradiance_args& a) {
     iblab::irradiance_command(a.options);
 }
 
+struct envconvert_args {
+    iblab::envconvert_options options;
+    std::string to = "cube", size;
+};
+
+void add_envconvert(CLI::App& app, envconvert_args& a) {
+    CLI::App* conv =
+        app.add_subcommand("envconvert", "Convert an environment map between lat-long, cube and angular");
+    conv->add_option("map", a.options.input, "Environment map")->required();
+    conv->add_option("--format", a.options.format, "Layout of the input: auto, latlong, cube or angular")
+        ->capture_default_str();
+    conv->add_option("--to", a.to, "latlong, cube (a 4:3 horizontal cross) or angular")
+        ->check(CLI::IsMember({"latlong", "cube", "angular"}))
+        ->required();
+    conv->add_option("--size", a.size,
+                     "WxH (lat-long, angular) or N (cube face); default: about the input's texels");
+    conv->add_option("-o,--output", a.options.output, "Output EXR; also writes OUTPUT.json")->required();
+}
+
+void run_envconvert(envconvert_args& a) {
+    using iblab::env_layout;
+    a.options.to = a.to == "latlong"   ? env_layout::latlong
+                   : a.to == "angular" ? env_layout::angular
+                                       : env_layout::cube;
+    if (!a.size.empty()) {
+        int n = std::sscanf(a.size.c_str(), "%dx%d", &a.options.width, &a.options.height);
+        if (n == 1)
+            a.options.height = a.options.to == env_layout::latlong ? a.options.width / 2 : a.options.width;
+        if (n < 1) throw iblab::error("--size", "expected WxH or N, not '" + a.size + "'");
+    }
+    iblab::envconvert_command(a.options);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,6 +124,8 @@ int main(int argc, char** argv) {
     add_render(app, render_options, integrator, aovs);
     irradiance_args irradiance;
     add_irradiance(app, irradiance);
+    envconvert_args envconvert;
+    add_envconvert(app, envconvert);
     CLI11_PARSE(app, argc, argv);
     try {
         if (app.got_subcommand("render")) {
@@ -102,6 +138,8 @@ int main(int argc, char** argv) {
             iblab::render_command(render_options);
         } else if (app.got_subcommand("irradiance")) {
             run_irradiance(irradiance);
+        } else if (app.got_subcommand("envconvert")) {
+            run_envconvert(envconvert);
         }
     } catch (const std::exception& e) {
         fmt::print(stderr, "iblab: error: {}\n", e.what());

@@ -45,31 +45,6 @@ env_layout layout_from_aspect(const std::string& file, int w, int h) {
                                   w, h));
 }
 
-// Face-plane coordinates (sc/ma, tc/ma in [-1, 1]) and face of a direction, by the OpenGL table.
-struct cube_coords {
-    int face;
-    float sc, tc;
-};
-
-cube_coords cube_face(vec3 d) {
-    float ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
-    if (ax >= ay && ax >= az)
-        return d.x >= 0 ? cube_coords{0, -d.z / ax, -d.y / ax} : cube_coords{1, d.z / ax, -d.y / ax};
-    if (ay >= az) return d.y >= 0 ? cube_coords{2, d.x / ay, d.z / ay} : cube_coords{3, d.x / ay, -d.z / ay};
-    return d.z >= 0 ? cube_coords{4, d.x / az, -d.y / az} : cube_coords{5, -d.x / az, -d.y / az};
-}
-
-vec3 cube_direction(int face, float sc, float tc) {
-    switch (face) {
-        case 0: return {1, -tc, -sc};
-        case 1: return {-1, -tc, sc};
-        case 2: return {sc, 1, tc};
-        case 3: return {sc, -1, -tc};
-        case 4: return {sc, -tc, 1};
-        default: return {-sc, -tc, -1};
-    }
-}
-
 int to_cell(float coordinate01, int n) {
     return std::clamp(int(coordinate01 * float(n)), 0, n - 1);
 }
@@ -120,6 +95,25 @@ std::optional<vec3> point_direction(const envmap& env, int texel, vec2 u) {
 }
 
 }  // namespace
+
+cube_coords cube_face(vec3 d) {
+    float ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
+    if (ax >= ay && ax >= az)
+        return d.x >= 0 ? cube_coords{0, -d.z / ax, -d.y / ax} : cube_coords{1, d.z / ax, -d.y / ax};
+    if (ay >= az) return d.y >= 0 ? cube_coords{2, d.x / ay, d.z / ay} : cube_coords{3, d.x / ay, -d.z / ay};
+    return d.z >= 0 ? cube_coords{4, d.x / az, -d.y / az} : cube_coords{5, -d.x / az, -d.y / az};
+}
+
+vec3 cube_direction(int face, float sc, float tc) {
+    switch (face) {
+        case 0: return {1, -tc, -sc};
+        case 1: return {-1, -tc, sc};
+        case 2: return {sc, 1, tc};
+        case 3: return {sc, -1, -tc};
+        case 4: return {sc, -tc, 1};
+        default: return {-sc, -tc, -1};
+    }
+}
 
 std::string to_string(env_layout layout) {
     switch (layout) {
@@ -177,6 +171,22 @@ envmap load_envmap(const std::string& path, const std::string& format, float int
                                       "downsample the map",
                                       env.texels.size(), max_env_texels));
     return env;
+}
+
+image envmap_image(const envmap& env) {
+    int n = env.width;
+    bool cube = env.layout == env_layout::cube;
+    image out(cube ? 4 * n : env.width, cube ? 3 * n : env.height, 3);
+    for (int texel = 0; texel < env.texel_count(); ++texel) {
+        int x = texel % env.width, y = (texel / env.width) % env.height;
+        if (cube) {
+            auto [col, row] = cross_cells[size_t(texel / (n * n))];
+            x += col * n;
+            y += row * n;
+        }
+        for (int c = 0; c < 3; ++c) out.at(x, y, c) = env.texels[size_t(texel)][c];
+    }
+    return out;
 }
 
 envmap constant_envmap(vec3 radiance, int width, int height) {

@@ -34,6 +34,10 @@ inline constexpr size_t max_env_texels = size_t(1) << 24;
 envmap load_envmap(const std::string& path, const std::string& format = "auto", float intensity = 1,
                    float rotation_deg = 0);
 
+/// The map as an image file holds it: a cube map as a horizontal cross (unused cells black).
+struct image;
+image envmap_image(const envmap& env);
+
 /// A lat-long map of constant radiance (the furnace).
 envmap constant_envmap(vec3 radiance, int width = 8, int height = 4);
 
@@ -61,5 +65,15 @@ std::optional<vec3> texel_point_direction(const envmap& env, int texel, vec2 u);
 /// d(solid angle) / d(unit-square area) of that mapping at a map-frame direction in the texel:
 /// a direction drawn uniformly on the texel's square has the solid-angle pdf 1 / jacobian.
 float texel_jacobian(const envmap& env, int texel, vec3 map_dir);
+
+/// Cube map face (+X -X +Y -Y +Z -Z = 0..5) of a direction and its face-plane coordinates
+/// (sc / ma, tc / ma in [-1, 1]), by the OpenGL table of CONVENTIONS.md section 2 (ties: x
+/// before y before z); and back, for any face-plane point (also beyond the face's edges).
+struct cube_coords {
+    int face;
+    float sc, tc;
+};
+cube_coords cube_face(vec3 d);
+vec3 cube_direction(int face, float sc, float tc);
 
 }  // namespace iblab

@@ -1,24 +1,19 @@
 #include "renderer/render_command.h"
 
 #include <fmt/core.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "renderer/bvh.h"
 #include "renderer/dispersion.h"
 #include "renderer/error.h"
+#include "renderer/output_files.h"
 #include "version.h"
 
 namespace iblab {
 
 namespace fs = std::filesystem;
-
-std::string temporary_path(const std::string& path) {
-    return fmt::format("{}.tmp{}", path, getpid());
-}
 
 image preview_image(const image& linear) {
     image out(linear.width, linear.height, 3);
@@ -82,26 +77,15 @@ void render_command(const render_command_options& options) {
         {"layers", "beauty in R, G, B; extra layers as <layer>.R/G/B, or <layer>.Y for depth and ao"},
     };
 
-    if (!out_path.parent_path().empty() && !fs::is_directory(out_path.parent_path()))
-        fs::create_directories(out_path.parent_path());
-    std::string json_path = output + ".json";
-    std::string png_path = out_path.replace_extension(".png").string();
-    std::string exr_tmp = temporary_path(output), json_tmp = temporary_path(json_path),
-                png_tmp = temporary_path(png_path);
-    try {
-        write_exr(exr_tmp, layers);
-        write_png(png_tmp, preview_image(result.beauty),
-                  "iblab preview, tone-mapped: linear radiance clamped to [0, 1], sRGB transfer function. "
-                  "The data is in " +
-                      fs::path(output).filename().string());
-        std::ofstream(json_tmp) << info.dump(2) << "\n";
-        fs::rename(exr_tmp, output);
-        fs::rename(png_tmp, png_path);
-        fs::rename(json_tmp, json_path);
-    } catch (...) {
-        for (const std::string& tmp : {exr_tmp, json_tmp, png_tmp}) fs::remove(tmp);
-        throw;
-    }
+    std::string png_path = fs::path(output).replace_extension(".png").string();
+    std::string description =
+        "iblab preview, tone-mapped: linear radiance clamped to [0, 1], sRGB transfer "
+        "function. The data is in " +
+        fs::path(output).filename().string();
+    image preview = preview_image(result.beauty);
+    write_outputs({{output, [&](const std::string& p) { write_exr(p, layers); }},
+                   {png_path, [&](const std::string& p) { write_png(p, preview, description); }},
+                   {output + ".json", [&](const std::string& p) { write_text(p, info.dump(2) + "\n"); }}});
 }
 
 }  // namespace iblab

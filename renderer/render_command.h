@@ -21,7 +21,4 @@ void render_command(const render_command_options& options);
 /// The tone-mapped preview: clamp to [0, 1], then the sRGB transfer function.
 image preview_image(const image& linear_rgb);
 
-/// Writes through a temporary file and renames it, so a killed run leaves no partial output.
-std::string temporary_path(const std::string& path);
-
 }  // namespace iblab

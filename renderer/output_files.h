@@ -1,0 +1,23 @@
+// Writing a command's outputs all or nothing: each under a temporary name, then renamed, so that
+// a failed or killed run leaves nothing under the final names (CONVENTIONS.md section 6).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace iblab {
+
+struct output_file {
+    std::string path;                               // the final name
+    std::function<void(const std::string&)> write;  // writes the file to the path it is given
+};
+
+/// Makes the output folders, writes every file to a temporary name, then renames them; on a
+/// failure removes the temporaries and rethrows.
+void write_outputs(const std::vector<output_file>& files);
+
+/// Writes text to exactly `path` (for .json files); throws iblab::error if it cannot.
+void write_text(const std::string& path, const std::string& text);
+
+}  // namespace iblab
