@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "approx/ao_bake.h"
 #include "approx/envconvert.h"
 #include "approx/irradiance_command.h"
 #include "renderer/error.h"
@@ -113,6 +114,23 @@ void run_envconvert(envconvert_args& a) {
     iblab::envconvert_command(a.options);
 }
 
+struct bake_ao_args {
+    std::string input, output;
+    iblab::ao_bake_options options;
+};
+
+void add_bake_ao(CLI::App& app, bake_ao_args& a) {
+    CLI::App* bake = app.add_subcommand("bake-ao", "Bake per-vertex ambient occlusion into a glTF (_AO)");
+    bake->add_option("scene", a.input, "glTF (.gltf/.glb); the whole scene occludes")->required();
+    bake->add_option("--rays", a.options.rays, "Rays per vertex")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    bake->add_option("--max-distance", a.options.max_distance, "Max distance of the rays (default: infinite)")
+        ->check(CLI::PositiveNumber);
+    bake->add_option("--seed", a.options.seed, "Seed of the ray streams")->capture_default_str();
+    bake->add_option("-o,--output", a.output, "Output .glb; also writes OUTPUT.json")->required();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,6 +144,8 @@ int main(int argc, char** argv) {
     add_irradiance(app, irradiance);
     envconvert_args envconvert;
     add_envconvert(app, envconvert);
+    bake_ao_args bake_ao;
+    add_bake_ao(app, bake_ao);
     CLI11_PARSE(app, argc, argv);
     try {
         if (app.got_subcommand("render")) {
@@ -140,6 +160,8 @@ int main(int argc, char** argv) {
             run_irradiance(irradiance);
         } else if (app.got_subcommand("envconvert")) {
             run_envconvert(envconvert);
+        } else if (app.got_subcommand("bake-ao")) {
+            iblab::bake_ao_command(bake_ao.input, bake_ao.output, bake_ao.options);
         }
     } catch (const std::exception& e) {
         fmt::print(stderr, "iblab: error: {}\n", e.what());

@@ -213,7 +213,8 @@ struct loader {
         return default_material;
     }
 
-    void add_primitive(const tinygltf::Primitive& prim, const mat4& world, const std::string& name) {
+    void add_primitive(const tinygltf::Primitive& prim, const mat4& world, const std::string& name,
+                       int gltf_mesh, int gltf_primitive) {
         if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
             ignore(fmt::format("primitives of mode {} (only triangles are rendered)", prim.mode));
             return;
@@ -225,10 +226,14 @@ struct loader {
         if (attribute("POSITION") < 0) fail(name + ": primitive without POSITION");
         if (!prim.targets.empty()) ignore("morph targets");
         for (const auto& [key, accessor] : prim.attributes)
-            if (key != "POSITION" && key != "NORMAL" && key != "TEXCOORD_0") ignore("attribute " + key);
+            if (key != "POSITION" && key != "NORMAL" && key != "TEXCOORD_0" &&
+                key != "_AO")  // _AO: for approx
+                ignore("attribute " + key);
 
         mesh m;
         m.name = name;
+        m.gltf_mesh = gltf_mesh;
+        m.gltf_primitive = gltf_primitive;
         for (vec3 p : read_floats<vec3>(attribute("POSITION"), "POSITION"))
             m.positions.push_back(transform_point(world, p));
         if (attribute("NORMAL") >= 0) {
@@ -328,7 +333,8 @@ struct loader {
             const tinygltf::Mesh& gm = model.meshes[size_t(node.mesh)];
             for (size_t p = 0; p < gm.primitives.size(); ++p)
                 add_primitive(gm.primitives[p], world,
-                              fmt::format("{}[{}]", gm.name.empty() ? node.name : gm.name, p));
+                              fmt::format("{}[{}]", gm.name.empty() ? node.name : gm.name, p), node.mesh,
+                              int(p));
         }
         if (node.skin >= 0) ignore("skins");
         if (node.camera >= 0 && size_t(node.camera) < out.cameras.size()) {

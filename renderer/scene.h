@@ -22,6 +22,7 @@ struct mesh {
     std::vector<vec2> uvs;        // TEXCOORD_0; empty when absent
     std::vector<std::array<uint32_t, 3>> triangles;  // counter-clockwise seen from the front
     int material = 0;
+    int gltf_mesh = -1, gltf_primitive = -1;  // where it came from (vertices in the file's order)
 };
 
 /// KHR_lights_punctual: a directional light gives irradiance `radiance` on a surface facing it;

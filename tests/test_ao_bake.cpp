@@ -1,0 +1,94 @@
+// Per-vertex ambient occlusion on configurations with known answers, and the baked glTF.
+#define TINYGLTF_NO_INCLUDE_STB_IMAGE
+#define TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "approx/ao_bake.h"
+#include "tests/test_scenes.h"
+
+namespace iblab {
+namespace {
+
+// A 2 x 2 floor at y = 0 (vertex 1 is its corner (1, 0, 1)) and some occluders.
+float corner_ao(std::vector<mesh> occluders, int rays = 4096) {
+    std::vector<mesh> meshes{testing::make_quad({0, 0, 0}, {0, 1, 0}, 2, 0)};
+    for (mesh& m : occluders) meshes.push_back(std::move(m));
+    scene s = testing::make_scene(std::move(meshes), {testing::lambertian(vec3(0.5f))},
+                                  constant_envmap(vec3(1)), camera{}, 4, 4);
+    bvh accel(s);
+    ao_bake_options options;
+    options.rays = rays;
+    std::vector<float> ao = bake_vertex_ao(s, accel, 0, options);
+    EXPECT_NEAR(s.meshes[0].positions[1].x, 1, 1e-6);
+    EXPECT_NEAR(s.meshes[0].positions[1].z, 1, 1e-6);
+    return ao[1];
+}
+
+mesh wall(vec3 centre, vec3 normal) {
+    return testing::make_quad(centre, normal, 1000, 0);
+}
+
+TEST(ao_bake, open_plane_is_one) {
+    EXPECT_EQ(corner_ao({}), 1.0f);
+}
+
+TEST(ao_bake, foot_of_an_infinite_wall_is_one_half) {
+    EXPECT_NEAR(corner_ao({wall({1.001f, 0, 0}, {-1, 0, 0})}), 0.5, 0.01);
+}
+
+TEST(ao_bake, inside_a_two_wall_corner_is_one_quarter) {
+    EXPECT_NEAR(corner_ao({wall({1.001f, 0, 0}, {-1, 0, 0}), wall({0, 0, 1.001f}, {0, 0, -1})}), 0.25, 0.01);
+}
+
+TEST(ao_bake, under_a_sphere_is_one_minus_r_over_d_squared) {
+    EXPECT_NEAR(corner_ao({testing::make_sphere({1, 3, 1}, 1, 256, 128, false, 0)}), 1 - 1.0 / 9, 0.01);
+}
+
+TEST(ao_bake, bake_ao_writes_ao_on_every_primitive_and_keeps_the_rest) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / ("iblab_bake_" + std::to_string(getpid()));
+    std::string input = std::string(IBLAB_SCENES) + "/default.glb", output = (dir / "ao.glb").string();
+    ao_bake_options options;
+    options.rays = 16;
+    bake_ao_command(input, output, options);
+    tinygltf::TinyGLTF gltf;
+    tinygltf::Model before, after;
+    std::string err, warning;
+    ASSERT_TRUE(gltf.LoadBinaryFromFile(&before, &err, &warning, input)) << err;
+    ASSERT_TRUE(gltf.LoadBinaryFromFile(&after, &err, &warning, output)) << err;
+    EXPECT_EQ(after.nodes.size(), before.nodes.size());
+    EXPECT_EQ(after.materials.size(), before.materials.size());
+    EXPECT_EQ(after.cameras.size(), before.cameras.size());
+    EXPECT_EQ(after.extensionsUsed, before.extensionsUsed);
+    ASSERT_EQ(after.meshes.size(), before.meshes.size());
+    for (size_t m = 0; m < after.meshes.size(); ++m)
+        for (size_t p = 0; p < after.meshes[m].primitives.size(); ++p) {
+            const auto& prim = after.meshes[m].primitives[p];
+            ASSERT_TRUE(prim.attributes.count("_AO")) << m << ", " << p;
+            const tinygltf::Accessor& ao = after.accessors[size_t(prim.attributes.at("_AO"))];
+            EXPECT_EQ(ao.count, after.accessors[size_t(prim.attributes.at("POSITION"))].count);
+            EXPECT_EQ(ao.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
+            EXPECT_GE(ao.minValues[0], 0);
+            EXPECT_LE(ao.maxValues[0], 1);
+            // the other attributes still read the same bytes
+            for (const auto& [name, index] : before.meshes[m].primitives[p].attributes) {
+                const auto& a = before.accessors[size_t(index)];
+                const auto& b = after.accessors[size_t(prim.attributes.at(name))];
+                const auto& va = before.bufferViews[size_t(a.bufferView)];
+                const auto& vb = after.bufferViews[size_t(b.bufferView)];
+                ASSERT_EQ(va.byteLength, vb.byteLength);
+                EXPECT_EQ(0, std::memcmp(before.buffers[size_t(va.buffer)].data.data() + va.byteOffset,
+                                         after.buffers[size_t(vb.buffer)].data.data() + vb.byteOffset,
+                                         va.byteLength))
+                    << name;
+            }
+        }
+    fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace iblab
