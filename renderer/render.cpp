@@ -47,6 +47,38 @@ struct accumulator {
     std::vector<std::vector<double>> layer_sums;  // per requested layer (not variance)
 };
 
+// Adds one sample to pixel p's sums (a non-finite radiance is dropped and counted: a bug);
+// inv_n is 1 / (the sample's index + 1). Returns 1 for a dropped sample.
+int add_sample(accumulator& acc, size_t p, const sample_result& sample, double inv_n,
+               const std::vector<aov_kind>& aovs) {
+    vec3 L = sample.radiance;
+    bool finite = is_finite(L);
+    if (!finite) L = vec3(0);
+    for (int c = 0; c < 3; ++c) {  // Welford's running mean and M2
+        double& mean = acc.mean[p * 3 + size_t(c)];
+        double delta = double(L[c]) - mean;
+        mean += delta * inv_n;
+        acc.m2[p * 3 + size_t(c)] += delta * (double(L[c]) - mean);
+    }
+    const first_hit& f = sample.first;
+    for (size_t l = 0; l < aovs.size(); ++l) {
+        double* sums = acc.layer_sums[l].data();
+        auto add = [&](vec3 v) {
+            for (int c = 0; c < 3; ++c) sums[p * 3 + size_t(c)] += double(v[c]);
+        };
+        switch (aovs[l]) {
+            case aov_kind::albedo: add(f.albedo); break;
+            case aov_kind::normal: add(f.normal); break;
+            case aov_kind::irradiance: add(f.irradiance); break;
+            case aov_kind::visible_irradiance: add(f.visible_irradiance); break;
+            case aov_kind::depth: sums[p] += double(f.depth); break;
+            case aov_kind::ao: sums[p] += double(f.ao); break;
+            case aov_kind::variance: break;
+        }
+    }
+    return finite ? 0 : 1;
+}
+
 std::string format_duration(double seconds) {
     if (!std::isfinite(seconds)) return "?";
     int s = int(seconds + 0.5);
@@ -153,33 +185,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
                                     trace_sample(ctx, trace, r, beauty, beauty);  // draws nothing from aov
                             }
                             count.rays += sample.rays;
-                            vec3 L = sample.radiance;
-                            if (!is_finite(L)) {
-                                ++count.nonfinite;
-                                L = vec3(0);
-                            }
-                            for (int c = 0; c < 3; ++c) {  // Welford's running mean and M2
-                                double& mean = acc.mean[p * 3 + size_t(c)];
-                                double delta = double(L[c]) - mean;
-                                mean += delta * inv_n;
-                                acc.m2[p * 3 + size_t(c)] += delta * (double(L[c]) - mean);
-                            }
-                            const first_hit& f = sample.first;
-                            for (size_t l = 0; l < options.aovs.size(); ++l) {
-                                double* sums = acc.layer_sums[l].data();
-                                auto add = [&](vec3 v) {
-                                    for (int c = 0; c < 3; ++c) sums[p * 3 + size_t(c)] += double(v[c]);
-                                };
-                                switch (options.aovs[l]) {
-                                    case aov_kind::albedo: add(f.albedo); break;
-                                    case aov_kind::normal: add(f.normal); break;
-                                    case aov_kind::irradiance: add(f.irradiance); break;
-                                    case aov_kind::visible_irradiance: add(f.visible_irradiance); break;
-                                    case aov_kind::depth: sums[p] += double(f.depth); break;
-                                    case aov_kind::ao: sums[p] += double(f.ao); break;
-                                    case aov_kind::variance: break;
-                                }
-                            }
+                            count.nonfinite += add_sample(acc, p, sample, inv_n, options.aovs);
                         }
                 }
             });
