@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "approx/ao_bake.h"
+#include "approx/approx_command.h"
 #include "approx/envconvert.h"
 #include "approx/irradiance_command.h"
 #include "renderer/error.h"
@@ -131,6 +132,67 @@ void add_bake_ao(CLI::App& app, bake_ao_args& a) {
     bake->add_option("-o,--output", a.output, "Output .glb; also writes OUTPUT.json")->required();
 }
 
+struct approx_args {
+    iblab::approx_command_options options;
+    std::string irradiance = "sh9", ao = "vertex", fresnel = "schlick", etas;
+    float eta = 0;
+};
+
+void add_approx(CLI::App& app, approx_args& a) {
+    CLI::App* ap = app.add_subcommand("approx", "Render a scene with the lecture's real-time approximations");
+    ap->add_option("scene", a.options.scene.path, "Scene card (.json) or glTF (.gltf/.glb, with --env)")
+        ->required();
+    ap->add_option("--env", a.options.scene.env_file, "Environment map (required with a glTF)");
+    ap->add_option("-o,--output", a.options.output, "Output EXR; also writes OUTPUT.json")
+        ->capture_default_str();
+    ap->add_option("--irradiance", a.irradiance, "E(n) from sh9, map (convolved, bilinear) or exact (slow)")
+        ->check(CLI::IsMember({"sh9", "map", "exact"}))
+        ->capture_default_str();
+    ap->add_option("--ao", a.ao, "vertex (baked), pixel or none")
+        ->check(CLI::IsMember({"vertex", "pixel", "none"}))
+        ->capture_default_str();
+    ap->add_option("--ao-rays", a.options.approx.ao_rays, "AO rays per vertex or pixel")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    ap->add_option("--fresnel", a.fresnel, "schlick or exact")
+        ->check(CLI::IsMember({"schlick", "exact"}))
+        ->capture_default_str();
+    ap->add_option("--fresnel-power", a.options.approx.fresnel_power, "Schlick's power")
+        ->capture_default_str();
+    ap->add_option("--eta", a.eta, "n1 / n2 entering the glass (default: 1 / the material's IOR)")
+        ->check(CLI::PositiveNumber);
+    ap->add_option("--etas", a.etas,
+                   "One eta per channel, e.g. 0.65,0.67,0.69 (default: from the Abbe number)");
+    ap->add_option("--spp", a.options.approx.spp, "Samples per pixel")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    ap->add_option("--seed", a.options.approx.seed, "Seed (the same camera rays as iblab render's)")
+        ->capture_default_str();
+    ap->add_option("--width", a.options.scene.width, "Film width")->check(CLI::PositiveNumber);
+    ap->add_option("--height", a.options.scene.height, "Film height")->check(CLI::PositiveNumber);
+}
+
+void run_approx(approx_args& a) {
+    iblab::approx_options& o = a.options.approx;
+    o.irradiance = a.irradiance == "map"     ? iblab::irradiance_source::map
+                   : a.irradiance == "exact" ? iblab::irradiance_source::exact
+                                             : iblab::irradiance_source::sh9;
+    o.ao = a.ao == "pixel"  ? iblab::ao_source::pixel
+           : a.ao == "none" ? iblab::ao_source::none
+                            : iblab::ao_source::vertex;
+    o.fresnel = a.fresnel == "exact" ? iblab::fresnel_model::exact : iblab::fresnel_model::schlick;
+    if (a.eta > 0) o.eta = a.eta;
+    if (!a.etas.empty()) {
+        iblab::vec3 e;
+        if (std::sscanf(a.etas.c_str(), "%f,%f,%f", &e.x, &e.y, &e.z) != 3 || e.x <= 0 || e.y <= 0 ||
+            e.z <= 0)
+            throw iblab::error("--etas",
+                               "expected three positive numbers, e.g. 0.65,0.67,0.69, not '" + a.etas + "'");
+        o.etas = e;
+    }
+    iblab::approx_command(a.options);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,6 +208,8 @@ int main(int argc, char** argv) {
     add_envconvert(app, envconvert);
     bake_ao_args bake_ao;
     add_bake_ao(app, bake_ao);
+    approx_args approx;
+    add_approx(app, approx);
     CLI11_PARSE(app, argc, argv);
     try {
         if (app.got_subcommand("render")) {
@@ -160,6 +224,8 @@ int main(int argc, char** argv) {
             run_irradiance(irradiance);
         } else if (app.got_subcommand("envconvert")) {
             run_envconvert(envconvert);
+        } else if (app.got_subcommand("approx")) {
+            run_approx(approx);
         } else if (app.got_subcommand("bake-ao")) {
             iblab::bake_ao_command(bake_ao.input, bake_ao.output, bake_ao.options);
         }

@@ -160,13 +160,7 @@ TEST(furnace, ao_distance_bounds_the_rays) {
 TEST(linear_environment, lambertian_sphere_renders_rho_times_one_plus_ny_over_3) {
     // L(w) = 1 + 0.5 w.y, each texel holding the exact mean of L over it (y is uniform in
     // z = cos(theta) within a lat-long row), gives E(n) = pi (1 + n.y / 3).
-    envmap env = constant_envmap(vec3(1), 256, 128);
-    for (int row = 0; row < env.height; ++row) {
-        float y0 = std::cos(pi * float(row) / float(env.height)),
-              y1 = std::cos(pi * float(row + 1) / float(env.height));
-        for (int col = 0; col < env.width; ++col)
-            env.texels[size_t(row * env.width + col)] = vec3(1 + 0.5f * (y0 + y1) / 2);
-    }
+    envmap env = testing::linear_envmap(1, 0.5f);
     float rho = 0.6f;
     for (camera cam : {sphere_camera(), look_at({0, 4, 0.01f}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180),
                        look_at({0, -4, 0.01f}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180)}) {

@@ -11,21 +11,10 @@
 #include "approx/irradiance_convolve.h"
 #include "approx/sh9.h"
 #include "renderer/image.h"
+#include "tests/test_scenes.h"
 
 namespace iblab {
 namespace {
-
-// Each texel holds the exact mean of L = a + b w.y over it (y is uniform in z within a row).
-envmap linear_envmap(float a, float b, int width = 256, int height = 128) {
-    envmap env = constant_envmap(vec3(1), width, height);
-    for (int row = 0; row < height; ++row) {
-        float y0 = std::cos(pi * float(row) / float(height)),
-              y1 = std::cos(pi * float(row + 1) / float(height));
-        for (int col = 0; col < width; ++col)
-            env.texels[size_t(row * width + col)] = vec3(a + b * (y0 + y1) / 2);
-    }
-    return env;
-}
 
 // A single lit texel of radiance 1, centred on the equator at +X in a fine map: a sun.
 envmap sun_envmap(int width = 1024, int height = 512) {
@@ -68,7 +57,7 @@ TEST(sh9, constant_environment_gives_l00_3_5449_and_pi) {
 
 TEST(sh9, linear_environment_is_reproduced_exactly) {
     // L = 1 + 0.5 w.y: E(n) = pi (1 + n.y / 3); bands 0 and 1 hold it all.
-    envmap env = linear_envmap(1, 0.5f);
+    envmap env = testing::linear_envmap(1, 0.5f);
     sh9 light = project_sh9(env);
     // the map's own L_1,0: each texel's value times the integral of 0.488603 y over the texel,
     // (2 pi / W) (z1^2 - z0^2) / 2 (close to 0.5 * 0.488603 * 4 pi / 3 = 1.0233)
@@ -134,8 +123,8 @@ TEST(convolve, matches_closed_forms) {
     // constant: pi; linear: pi (1 + n.y / 3); a cosine lobe L = max(0, w.y): E(+Y) = 2 pi / 3,
     // E(-Y) = 0, E(horizontal) = 1/2 * integral over the overlap... checked at the poles.
     envmap constant = constant_envmap(vec3(1), 128, 64);
-    envmap linear = linear_envmap(1, 0.5f, 128, 64);
-    envmap lobe = linear_envmap(0, 1, 128, 64);
+    envmap linear = testing::linear_envmap(1, 0.5f, 128, 64);
+    envmap lobe = testing::linear_envmap(0, 1, 128, 64);
     for (vec3& t : lobe.texels) t = vec3(std::max(0.0f, t.x));
     for (vec3 n : test_normals()) {
         EXPECT_NEAR(convolved_irradiance(constant, n).x, pi, 0.005 * double(pi));
@@ -153,7 +142,7 @@ TEST(convolve, matches_closed_forms) {
 
 TEST(convolve, agrees_with_sh9_where_the_light_is_smooth) {
     // a linear environment lives in bands 0 and 1: the two methods must agree
-    envmap linear = linear_envmap(2, -1.5f, 64, 32);
+    envmap linear = testing::linear_envmap(2, -1.5f, 64, 32);
     sh9 light = project_sh9(linear);
     for (vec3 n : test_normals())
         EXPECT_NEAR(convolved_irradiance(linear, n).x, sh9_irradiance(light, n).x, 0.005 * 2 * double(pi));

@@ -47,6 +47,17 @@ scene make_scene(std::vector<mesh> meshes, std::vector<material> materials, envm
     return s;
 }
 
+envmap linear_envmap(float a, float b, int width, int height) {
+    envmap env = constant_envmap(vec3(1), width, height);
+    for (int row = 0; row < height; ++row) {
+        float y0 = std::cos(pi * float(row) / float(height)),
+              y1 = std::cos(pi * float(row + 1) / float(height));
+        for (int col = 0; col < width; ++col)
+            env.texels[size_t(row * width + col)] = vec3(a + b * (y0 + y1) / 2);
+    }
+    return env;
+}
+
 material lambertian(vec3 albedo) {
     material m;
     m.base_color = albedo;

@@ -15,6 +15,10 @@ mesh make_quad(vec3 centre, vec3 normal, float size, int material);
 scene make_scene(std::vector<mesh> meshes, std::vector<material> materials, envmap env, camera cam, int width,
                  int height);
 
+/// A lat-long map of L(w) = a + b w.y, each texel holding the exact mean of L over it (y is
+/// uniform in z = cos(theta) within a row): E(n) = pi (a + b n.y / 3).
+envmap linear_envmap(float a, float b, int width = 256, int height = 128);
+
 material lambertian(vec3 albedo);
 material mirror(vec3 reflectance = vec3(1));
 material glass(float ior = 1.5f, float abbe = 0);

@@ -1,0 +1,164 @@
+#include "approx/approx_render.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <map>
+
+#include "approx/ao_bake.h"
+#include "approx/env_filter.h"
+#include "approx/fresnel_schlick.h"
+#include "approx/glossy_prefilter.h"
+#include "approx/irradiance_convolve.h"
+#include "approx/sh9.h"
+#include "renderer/dispersion.h"
+#include "renderer/integrator.h"
+#include "renderer/render.h"
+
+namespace iblab {
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t) {
+    return std::chrono::duration<double>(clock_type::now() - t).count();
+}
+
+// What the per-frame shading reads, computed once.
+struct precomputed {
+    sh9 light;
+    envmap irradiance_map;
+    std::vector<std::vector<float>> vertex_ao;  // per mesh
+    std::map<float, envmap> glossy;             // per alpha
+};
+
+float ambient_occlusion(const scene& s, const bvh& accel, const approx_options& o, const precomputed& pre,
+                        const hit& h, const surface& sf, sampler& rng) {
+    switch (o.ao) {
+        case ao_source::none: return 1;
+        case ao_source::vertex: {
+            const auto& ao = pre.vertex_ao[size_t(h.mesh)];
+            const auto& tri = s.meshes[size_t(h.mesh)].triangles[size_t(h.triangle)];
+            return ao[tri[0]] * (1 - h.u - h.v) + ao[tri[1]] * h.u + ao[tri[2]] * h.v;
+        }
+        case ao_source::pixel: {
+            // the same estimator as the bake, at the hit point
+            frame f = frame::from_normal(sf.ns);
+            int open = 0;
+            for (int i = 0; i < o.ao_rays; ++i) {
+                vec3 d = f.to_world(sample_cosine_hemisphere(rng.next2d()));
+                open += dot(d, sf.ng) > 0 && !accel.occluded(spawn_ray(sf.p, sf.ng, d));
+            }
+            return float(open) / float(o.ao_rays);
+        }
+    }
+    return 1;
+}
+
+vec3 irradiance(const scene& s, const approx_options& o, const precomputed& pre, vec3 n) {
+    switch (o.irradiance) {
+        case irradiance_source::sh9: return sh9_irradiance(pre.light, n);
+        case irradiance_source::map: return sample_bilinear(pre.irradiance_map, n);
+        case irradiance_source::exact: return convolved_irradiance(s.env, n);
+    }
+    return vec3(0);
+}
+
+// The lecture's refraction shader for one channel: mix(env(refract), env(reflect), F).
+float refraction_mapping(const envmap& env, vec3 i, vec3 n, float eta, const approx_options& o, int channel) {
+    vec3 reflected = i - 2 * dot(n, i) * n;
+    vec3 refracted = glsl_refract(i, n, eta);
+    float cos_i = -dot(n, i);
+    float F = is_black(refracted)                   ? 1.0f  // GLSL's zero vector: all reflection
+              : o.fresnel == fresnel_model::schlick ? fresnel_schlick(cos_i, eta, o.fresnel_power)
+                                                    : fresnel_dielectric(cos_i, eta);
+    float transmitted = is_black(refracted) ? 0 : sample_bilinear(env, normalize(refracted))[channel];
+    return transmitted * (1 - F) + sample_bilinear(env, reflected)[channel] * F;
+}
+
+vec3 shade(const scene& s, const bvh& accel, const approx_options& o, const precomputed& pre, const ray& r,
+           sampler& rng) {
+    std::optional<hit> h = accel.intersect(r);
+    if (!h) return sample_bilinear(s.env, r.direction);
+    vec3 wo = -r.direction;
+    surface sf = make_surface(s, *h, wo);
+    const material& m = s.materials[size_t(s.meshes[size_t(h->mesh)].material)];
+    switch (m.type) {
+        case material_type::lambertian:
+            return sf.base_color * inv_pi * ambient_occlusion(s, accel, o, pre, *h, sf, rng) *
+                   irradiance(s, o, pre, sf.ns);
+        case material_type::mirror: return sf.base_color * sample_bilinear(s.env, reflect(wo, sf.ns));
+        case material_type::glossy:
+            return sf.base_color * sample_bilinear(pre.glossy.at(m.alpha), reflect(wo, sf.ns));
+        case material_type::dielectric: {
+            vec3 n = dot(wo, sf.ns) >= 0 ? sf.ns : -sf.ns;  // the lecture's shader sees the outside only
+            vec3 etas = o.etas ? *o.etas : vec3(o.eta ? *o.eta : 1 / m.ior);
+            if (!o.etas && !o.eta && m.abbe > 0)
+                for (int c = 0; c < 3; ++c)
+                    etas[c] = 1 / ior_at_wavelength(m.ior, m.abbe, channel_wavelengths_nm[size_t(c)]);
+            vec3 result;
+            for (int c = 0; c < 3; ++c) result[c] = refraction_mapping(s.env, r.direction, n, etas[c], o, c);
+            return result * sf.base_color;
+        }
+    }
+    return vec3(0);
+}
+
+}  // namespace
+
+vec3 glsl_refract(vec3 i, vec3 n, float eta) {
+    float d = dot(n, i), k = 1 - eta * eta * (1 - d * d);
+    if (k < 0) return vec3(0);
+    return eta * i - (eta * d + std::sqrt(k)) * n;
+}
+
+approx_result render_approx(const scene& s, const bvh& accel, const approx_options& o) {
+    approx_result result;
+    precomputed pre;
+    auto start = clock_type::now();
+    pre.light = project_sh9(s.env);
+    result.seconds_sh_projection = seconds_since(start);
+    if (o.irradiance == irradiance_source::map) {
+        start = clock_type::now();
+        pre.irradiance_map = convolve_irradiance(s.env, 128, 64);
+        result.seconds_convolution = seconds_since(start);
+    }
+    if (o.ao == ao_source::vertex) {
+        start = clock_type::now();
+        ao_bake_options bake;
+        bake.rays = o.ao_rays;
+        bake.seed = o.seed;
+        for (int i = 0; i < int(s.meshes.size()); ++i)
+            pre.vertex_ao.push_back(bake_vertex_ao(s, accel, i, bake));
+        result.seconds_ao_bake = seconds_since(start);
+    }
+    start = clock_type::now();
+    for (const material& m : s.materials)
+        if (m.type == material_type::glossy && !pre.glossy.count(m.alpha))
+            pre.glossy.emplace(m.alpha, prefilter_glossy(s.env, m.alpha));
+    result.seconds_glossy_prefilter = seconds_since(start);
+
+    start = clock_type::now();
+    int width = s.film.width, height = s.film.height;
+    result.beauty = image(width, height, 3);
+    float tan_half_fov = std::tan(s.camera.yfov / 2);
+    tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+        for (int y = rows.begin(); y != rows.end(); ++y)
+            for (int x = 0; x < width; ++x) {
+                vec3 sum;
+                for (int i = 0; i < o.spp; ++i) {
+                    sampler pixel = pixel_sampler(o.seed, x, y, width, uint32_t(i));
+                    vec2 film = film_sample(pixel, x, y);  // the ground truth's camera ray
+                    ray r{s.camera.position,
+                          camera_direction(s.camera, s.film, film.x, film.y, tan_half_fov)};
+                    sum += shade(s, accel, o, pre, r, pixel);
+                }
+                for (int c = 0; c < 3; ++c) result.beauty.at(x, y, c) = sum[c] / float(o.spp);
+            }
+    });
+    result.seconds_shading = seconds_since(start);
+    return result;
+}
+
+}  // namespace iblab

@@ -1,0 +1,46 @@
+// The scene as a real-time renderer of the lecture draws it: the ground truth's camera rays
+// (same pixel, same sample positions), then per material its image-based-lighting trick:
+// Lambertian as albedo / pi * AO * E(n), mirror by reflection mapping, glass by env-map
+// refraction mixed with reflection by Fresnel (Schlick or exact, one eta per channel for
+// dispersion), glossy metal from a prefiltered map, the background from the environment.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "renderer/bvh.h"
+#include "renderer/image.h"
+
+namespace iblab {
+
+enum class irradiance_source { sh9, map, exact };  // exact: the full convolution at each normal (slow)
+enum class ao_source { vertex, pixel, none };
+enum class fresnel_model { schlick, exact };
+
+struct approx_options {
+    irradiance_source irradiance = irradiance_source::sh9;
+    ao_source ao = ao_source::vertex;
+    fresnel_model fresnel = fresnel_model::schlick;
+    float fresnel_power = 5;
+    std::optional<float> eta;  // n1 / n2 entering the glass; default 1 / the material's IOR
+    std::optional<vec3> etas;  // one per channel; default from the material's Abbe number
+    int spp = 1;
+    uint64_t seed = 0;
+    int ao_rays = 256;
+};
+
+struct approx_result {
+    image beauty;
+    // precomputations apart from the per-frame shading, seconds
+    double seconds_sh_projection = 0, seconds_convolution = 0, seconds_ao_bake = 0,
+           seconds_glossy_prefilter = 0;
+    double seconds_shading = 0;
+};
+
+approx_result render_approx(const scene& s, const bvh& accel, const approx_options& options);
+
+/// GLSL's refract(i, n, eta): i the incident direction, n facing against it; the zero vector
+/// under total internal reflection.
+vec3 glsl_refract(vec3 i, vec3 n, float eta);
+
+}  // namespace iblab

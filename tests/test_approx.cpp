@@ -1,0 +1,84 @@
+// The approximate renderer on scenes with known answers: what each trick gets exactly right.
+#include <gtest/gtest.h>
+
+#include "approx/approx_render.h"
+#include "renderer/fresnel.h"
+#include "renderer/render.h"
+#include "tests/test_scenes.h"
+
+namespace iblab {
+namespace {
+
+camera sphere_camera() {
+    return look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 16 * pi / 180);
+}
+
+image approx_of(material m, envmap env, approx_options options = {}, bool smooth = true) {
+    scene s = testing::make_scene({testing::make_sphere({0, 0, 0}, 1, 48, 24, smooth, 0)}, {m},
+                                  std::move(env), sphere_camera(), 12, 12);
+    bvh accel(s);
+    return render_approx(s, accel, options).beauty;
+}
+
+TEST(approx, furnace_every_material_is_exact) {
+    // In a constant environment of 1: Lambertian albedo (E = pi, AO = 1 on a convex, flat-shaded
+    // sphere: with smooth normals the facets themselves occlude a sliver of the hemisphere),
+    // a mirror its reflectance, glass mix(1, 1, F) = 1, glossy metal its reflectance.
+    for (auto ao : {ao_source::vertex, ao_source::pixel, ao_source::none}) {
+        approx_options o;
+        o.ao = ao;
+        o.ao_rays = 64;
+        for (float v :
+             approx_of(testing::lambertian(vec3(0.6f)), constant_envmap(vec3(1), 64, 32), o, false).data)
+            ASSERT_NEAR(v, 0.6f, 2e-4f);
+    }
+    for (float v : approx_of(testing::mirror(vec3(0.9f)), constant_envmap(vec3(1))).data)
+        ASSERT_NEAR(v, 0.9f, 1e-6f);
+    for (auto fresnel : {fresnel_model::schlick, fresnel_model::exact}) {
+        approx_options o;
+        o.fresnel = fresnel;
+        for (float v : approx_of(testing::glass(1.5f, 20), constant_envmap(vec3(1)), o).data)
+            ASSERT_NEAR(v, 1, 1e-5f);
+    }
+    for (float v : approx_of(testing::glossy(vec3(0.8f), 0.5f), constant_envmap(vec3(1))).data)
+        ASSERT_NEAR(v, 0.8f, 1e-4f);
+}
+
+TEST(approx, sh9_irradiance_is_exact_for_a_linear_environment) {
+    // L = 1 + 0.5 w.y: E(n) = pi (1 + n.y / 3), held exactly by the 9 terms and the map alike.
+    envmap env = testing::linear_envmap(1, 0.5f);
+    scene s = testing::make_scene({testing::make_sphere({0, 0, 0}, 1, 96, 48, true, 0)},
+                                  {testing::lambertian(vec3(0.5f))}, env, sphere_camera(), 12, 12);
+    bvh accel(s);
+    // the renderer's normal layer at one sample with the same seed: the very camera rays and normals
+    render_options gt;
+    gt.spp = 1;
+    gt.quiet = true;
+    gt.aovs = {aov_kind::normal};
+    image normal = render(s, accel, gt).layers[0].second;
+    for (auto source : {irradiance_source::sh9, irradiance_source::map}) {
+        approx_options o;
+        o.ao = ao_source::none;
+        o.irradiance = source;
+        image img = render_approx(s, accel, o).beauty;
+        for (int y = 0; y < img.height; ++y)
+            for (int x = 0; x < img.width; ++x)
+                ASSERT_NEAR(img.at(x, y, 0), 0.5f * (1 + normal.at(x, y, 1) / 3), 2e-3f) << x << ", " << y;
+    }
+}
+
+TEST(approx, glsl_refract_semantics) {
+    vec3 n{0, 1, 0};
+    float s45 = std::sqrt(0.5f);
+    vec3 i{s45, -s45, 0};  // 45 degrees, travelling down
+    vec3 t = glsl_refract(i, n, 1 / 1.5f);
+    EXPECT_NEAR(length(t), 1, 1e-6);
+    EXPECT_NEAR(t.x, s45 / 1.5f, 1e-6);  // Snell: sin t = eta sin i
+    EXPECT_LT(t.y, 0);
+    // from the denser side past the critical angle: the zero vector
+    vec3 z = glsl_refract(i, n, 1.5f);
+    EXPECT_TRUE(is_black(z));
+}
+
+}  // namespace
+}  // namespace iblab
