@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 
@@ -28,6 +29,7 @@ double seconds_since(clock_type::time_point t) {
 // What the per-frame shading reads, computed once.
 struct precomputed {
     sh9 light;
+    vec3 toon_light;  // towards the key light
     envmap irradiance_map;
     std::vector<std::vector<float>> vertex_ao;  // per mesh
     std::map<float, envmap> glossy;             // per alpha
@@ -77,12 +79,25 @@ float refraction_mapping(const envmap& env, vec3 i, vec3 n, float eta, const app
     return transmitted * (1 - F) + sample_bilinear(env, reflected)[channel] * F;
 }
 
+// The toon shader: three ramps, of n.v, n.L and (n.h)^s.
+vec3 toon(const approx_options& o, const precomputed& pre, const surface& sf, vec3 wo) {
+    vec3 n = sf.ns, l = pre.toon_light, h = normalize(l + wo);
+    float edge = ramp(o.toon.edge, std::max(0.0f, dot(n, wo)));
+    float diffuse = ramp(o.toon.diffuse, std::max(0.0f, dot(n, l)));
+    float specular = ramp(o.toon.specular, std::pow(std::max(0.0f, dot(n, h)), o.toon.shininess));
+    return (sf.base_color * diffuse + vec3(specular)) * edge;
+}
+
 vec3 shade(const scene& s, const bvh& accel, const approx_options& o, const precomputed& pre, const ray& r,
            sampler& rng) {
     std::optional<hit> h = accel.intersect(r);
     if (!h) return sample_bilinear(s.env, r.direction);
     vec3 wo = -r.direction;
     surface sf = make_surface(s, *h, wo);
+    if (o.style == shading_style::toon) {
+        if (dot(wo, sf.ns) < 0) sf.ns = -sf.ns;
+        return toon(o, pre, sf, wo);
+    }
     const material& m = s.materials[size_t(s.meshes[size_t(h->mesh)].material)];
     switch (m.type) {
         case material_type::lambertian:
@@ -107,6 +122,19 @@ vec3 shade(const scene& s, const bvh& accel, const approx_options& o, const prec
 
 }  // namespace
 
+float ramp(const std::vector<float>& values, float t) {
+    if (values.empty()) return 1;
+    int i = std::clamp(int(t * float(values.size())), 0, int(values.size()) - 1);
+    return values[size_t(i)];
+}
+
+std::vector<float> load_ramp(const std::string& path) {
+    image img = read_image(path);
+    std::vector<float> values(size_t(img.width));
+    for (int x = 0; x < img.width; ++x) values[size_t(x)] = img.at(x, img.height / 2, 0);
+    return values;
+}
+
 vec3 glsl_refract(vec3 i, vec3 n, float eta) {
     float d = dot(n, i), k = 1 - eta * eta * (1 - d * d);
     if (k < 0) return vec3(0);
@@ -119,12 +147,27 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
     auto start = clock_type::now();
     pre.light = project_sh9(s.env);
     result.seconds_sh_projection = seconds_since(start);
-    if (o.irradiance == irradiance_source::map) {
+    // the toon shader's light: the scene's directional light, else the environment's dominant
+    // direction, the luminance of the SH band-1 vector (its coefficients of x, y, z)
+    pre.toon_light = {0, 1, 0};
+    auto sun = std::find_if(s.lights.begin(), s.lights.end(), [](const punctual_light& l) {
+        return l.type == punctual_light::kind::directional;
+    });
+    if (sun != s.lights.end()) {
+        pre.toon_light = -sun->direction;
+    } else {
+        auto luminance = [](vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; };
+        vec3 band1{luminance(pre.light.coefficients[1]), luminance(pre.light.coefficients[2]),
+                   luminance(pre.light.coefficients[3])};
+        if (length(band1) > 0) pre.toon_light = normalize(band1);
+    }
+    if (o.style == shading_style::lecture && o.irradiance == irradiance_source::map) {
         start = clock_type::now();
         pre.irradiance_map = convolve_irradiance(s.env, 128, 64);
         result.seconds_convolution = seconds_since(start);
     }
-    if (o.ao == ao_source::vertex) {
+    const bool lecture = o.style == shading_style::lecture;  // the toon shader needs neither AO nor maps
+    if (lecture && o.ao == ao_source::vertex) {
         start = clock_type::now();
         ao_bake_options bake;
         bake.rays = o.ao_rays;
@@ -135,7 +178,7 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
     }
     start = clock_type::now();
     for (const material& m : s.materials)
-        if (m.type == material_type::glossy && !pre.glossy.count(m.alpha))
+        if (lecture && m.type == material_type::glossy && !pre.glossy.count(m.alpha))
             pre.glossy.emplace(m.alpha, prefilter_glossy(s.env, m.alpha));
     result.seconds_glossy_prefilter = seconds_since(start);
 

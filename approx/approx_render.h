@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "renderer/bvh.h"
 #include "renderer/image.h"
@@ -16,6 +18,22 @@ namespace iblab {
 enum class irradiance_source { sh9, map, exact };  // exact: the full convolution at each normal (slow)
 enum class ao_source { vertex, pixel, none };
 enum class fresnel_model { schlick, exact };
+enum class shading_style { lecture, toon };
+
+/// The toon shader's three 1D ramps over [0, 1]: of n.v (the edge), of n.L (diffuse) and of
+/// (n.h)^shininess (specular); the colour is edge * (base colour * diffuse + specular).
+struct toon_ramps {
+    std::vector<float> edge{0, 1, 1, 1, 1, 1, 1, 1, 1, 1};  // dark below n.v = 0.1: the outline
+    std::vector<float> diffuse{0.25f, 0.25f, 0.25f, 0.6f, 0.6f, 0.6f, 1, 1, 1, 1};
+    std::vector<float> specular{0, 0, 0, 0, 0, 0, 0, 0, 1, 1};
+    float shininess = 32;
+};
+
+/// A ramp's value at t in [0, 1] (piecewise constant, clamped).
+float ramp(const std::vector<float>& values, float t);
+
+/// A ramp from an image file: its middle row's first channel, left to right. Throws iblab::error.
+std::vector<float> load_ramp(const std::string& path);
 
 struct approx_options {
     irradiance_source irradiance = irradiance_source::sh9;
@@ -27,6 +45,8 @@ struct approx_options {
     int spp = 1;
     uint64_t seed = 0;
     int ao_rays = 256;
+    shading_style style = shading_style::lecture;
+    toon_ramps toon;
 };
 
 struct approx_result {

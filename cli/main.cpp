@@ -134,7 +134,7 @@ void add_bake_ao(CLI::App& app, bake_ao_args& a) {
 
 struct approx_args {
     iblab::approx_command_options options;
-    std::string irradiance = "sh9", ao = "vertex", fresnel = "schlick", etas;
+    std::string irradiance = "sh9", ao = "vertex", fresnel = "schlick", etas, style = "lecture", ramps;
     float eta = 0;
 };
 
@@ -168,6 +168,13 @@ void add_approx(CLI::App& app, approx_args& a) {
         ->capture_default_str();
     ap->add_option("--seed", a.options.approx.seed, "Seed (the same camera rays as iblab render's)")
         ->capture_default_str();
+    ap->add_option("--style", a.style, "lecture (each material's trick) or toon")
+        ->check(CLI::IsMember({"lecture", "toon"}))
+        ->capture_default_str();
+    ap->add_option("--toon-ramps", a.ramps,
+                   "Toon ramps EDGE.png,DIFFUSE.png,SPECULAR.png (default: built in)");
+    ap->add_option("--shininess", a.options.approx.toon.shininess, "Toon specular exponent")
+        ->capture_default_str();
     ap->add_option("--width", a.options.scene.width, "Film width")->check(CLI::PositiveNumber);
     ap->add_option("--height", a.options.scene.height, "Film height")->check(CLI::PositiveNumber);
 }
@@ -189,6 +196,21 @@ void run_approx(approx_args& a) {
             throw iblab::error("--etas",
                                "expected three positive numbers, e.g. 0.65,0.67,0.69, not '" + a.etas + "'");
         o.etas = e;
+    }
+    o.style = a.style == "toon" ? iblab::shading_style::toon : iblab::shading_style::lecture;
+    if (!a.ramps.empty()) {
+        std::vector<std::string> files;
+        for (size_t start = 0;;) {
+            size_t comma = a.ramps.find(',', start);
+            files.push_back(a.ramps.substr(start, comma - start));
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+        }
+        if (files.size() != 3)
+            throw iblab::error("--toon-ramps", "expected three images: edge,diffuse,specular");
+        o.toon.edge = iblab::load_ramp(files[0]);
+        o.toon.diffuse = iblab::load_ramp(files[1]);
+        o.toon.specular = iblab::load_ramp(files[2]);
     }
     iblab::approx_command(a.options);
 }

@@ -1,6 +1,8 @@
 // The approximate renderer on scenes with known answers: what each trick gets exactly right.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "approx/approx_render.h"
 #include "renderer/fresnel.h"
 #include "renderer/render.h"
@@ -78,6 +80,38 @@ TEST(approx, glsl_refract_semantics) {
     // from the denser side past the critical angle: the zero vector
     vec3 z = glsl_refract(i, n, 1.5f);
     EXPECT_TRUE(is_black(z));
+}
+
+}  // namespace
+}  // namespace iblab
+
+namespace iblab {
+namespace {
+
+TEST(approx, toon_shading_uses_its_ramps) {
+    // Under a light from +Y (the linear map's dominant direction) a white sphere shows the
+    // diffuse ramp's few levels, brightest on top, with a dark outline where n.v is small.
+    scene s = testing::make_scene({testing::make_sphere({0, 0, 0}, 1, 96, 48, true, 0)},
+                                  {testing::lambertian(vec3(1))}, testing::linear_envmap(1, 0.5f),
+                                  look_at({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 45 * pi / 180), 32, 32);
+    bvh accel(s);
+    approx_options o;
+    o.style = shading_style::toon;
+    o.spp = 1;
+    image img = render_approx(s, accel, o).beauty;
+    std::set<float> sphere_levels;
+    float top = img.at(16, 8, 0), bottom = img.at(16, 23, 0);
+    EXPECT_GT(top, bottom);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            float dx = (float(x) + 0.5f - 16) / 16, dy = (float(y) + 0.5f - 16) / 16;
+            if (dx * dx + dy * dy < 0.5f) sphere_levels.insert(img.at(x, y, 0));
+        }
+    // diffuse 0.25, 0.6, 1, plus the specular highlight: a handful of levels, not a gradient
+    EXPECT_LE(sphere_levels.size(), 6u);
+    EXPECT_TRUE(sphere_levels.count(1.0f) || sphere_levels.count(2.0f));
+    EXPECT_FLOAT_EQ(ramp(o.toon.edge, 0.05f), 0);
+    EXPECT_FLOAT_EQ(ramp(o.toon.diffuse, 0.99f), 1);
 }
 
 }  // namespace
