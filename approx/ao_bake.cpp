@@ -22,7 +22,7 @@
 
 namespace iblab {
 
-namespace {
+namespace {}  // namespace
 
 std::vector<vec3> vertex_normals(const mesh& m) {
     if (!m.normals.empty()) return m.normals;
@@ -34,8 +34,6 @@ std::vector<vec3> vertex_normals(const mesh& m) {
     for (vec3& n : normals) n = length(n) > 0 ? normalize(n) : vec3{0, 1, 0};
     return normals;
 }
-
-}  // namespace
 
 std::vector<float> bake_vertex_ao(const scene& s, const bvh& accel, int mesh_index,
                                   const ao_bake_options& options) {

@@ -18,6 +18,9 @@ struct ao_bake_options {
     uint64_t seed = 0;
 };
 
+/// A mesh's vertex normals, or the area-weighted face normals where it has none.
+std::vector<vec3> vertex_normals(const mesh& m);
+
 /// AO at every vertex of s.meshes[mesh], about its vertex normal (the area-weighted face
 /// normals where the mesh has none). Rays leave the vertex along its normal by an offset that
 /// scales with the mesh's size. Deterministic for a seed, whatever the thread count.

@@ -26,13 +26,22 @@ double seconds_since(clock_type::time_point t) {
     return std::chrono::duration<double>(clock_type::now() - t).count();
 }
 
+// What the lecture's vertex (or pixel) shader computes for the environment lookups: the
+// reflection vector, one refraction vector and one Fresnel ratio per channel.
+struct shading_vectors {
+    vec3 reflected;
+    std::array<vec3, 3> refracted;  // GLSL's zero vector under total internal reflection
+    vec3 fresnel;
+};
+
 // What the per-frame shading reads, computed once.
 struct precomputed {
     sh9 light;
     vec3 toon_light;  // towards the key light
     envmap irradiance_map;
-    std::vector<std::vector<float>> vertex_ao;  // per mesh
-    std::map<float, envmap> glossy;             // per alpha
+    std::vector<std::vector<float>> vertex_ao;                 // per mesh
+    std::map<float, envmap> glossy;                            // per alpha
+    std::vector<std::vector<shading_vectors>> vertex_vectors;  // --eval vertex, per mesh
 };
 
 float ambient_occlusion(const scene& s, const bvh& accel, const approx_options& o, const precomputed& pre,
@@ -67,16 +76,54 @@ vec3 irradiance(const scene& s, const approx_options& o, const precomputed& pre,
     return vec3(0);
 }
 
-// The lecture's refraction shader for one channel: mix(env(refract), env(reflect), F).
-float refraction_mapping(const envmap& env, vec3 i, vec3 n, float eta, const approx_options& o, int channel) {
-    vec3 reflected = i - 2 * dot(n, i) * n;
-    vec3 refracted = glsl_refract(i, n, eta);
-    float cos_i = -dot(n, i);
-    float F = is_black(refracted)                   ? 1.0f  // GLSL's zero vector: all reflection
-              : o.fresnel == fresnel_model::schlick ? fresnel_schlick(cos_i, eta, o.fresnel_power)
-                                                    : fresnel_dielectric(cos_i, eta);
-    float transmitted = is_black(refracted) ? 0 : sample_bilinear(env, normalize(refracted))[channel];
-    return transmitted * (1 - F) + sample_bilinear(env, reflected)[channel] * F;
+vec3 material_etas(const material& m, const approx_options& o) {
+    vec3 etas = o.etas ? *o.etas : vec3(o.eta ? *o.eta : 1 / m.ior);
+    if (!o.etas && !o.eta && m.abbe > 0)
+        for (int c = 0; c < 3; ++c)
+            etas[c] = 1 / ior_at_wavelength(m.ior, m.abbe, channel_wavelengths_nm[size_t(c)]);
+    return etas;
+}
+
+shading_vectors vectors_at(vec3 wo, vec3 n, vec3 etas, const approx_options& o) {
+    shading_vectors v;
+    vec3 i = -wo;  // the incident direction, as GLSL's reflect and refract take it
+    v.reflected = i - 2 * dot(n, i) * n;
+    float cos_i = dot(n, wo);
+    for (int c = 0; c < 3; ++c) {
+        v.refracted[size_t(c)] = glsl_refract(i, n, etas[c]);
+        v.fresnel[c] = is_black(v.refracted[size_t(c)]) ? 1.0f  // all reflection
+                       : o.fresnel == fresnel_model::schlick
+                           ? fresnel_schlick(cos_i, etas[c], o.fresnel_power)
+                           : fresnel_dielectric(cos_i, etas[c]);
+    }
+    return v;
+}
+
+// The lecture's refraction shader: mix(env(refract), env(reflect), F), channel by channel.
+vec3 refraction_mapping(const envmap& env, const shading_vectors& v) {
+    vec3 reflected = sample_bilinear(env, v.reflected), result;
+    for (int c = 0; c < 3; ++c) {
+        vec3 t = v.refracted[size_t(c)];
+        float transmitted = is_black(t) ? 0 : sample_bilinear(env, normalize(t))[c];
+        result[c] = transmitted * (1 - v.fresnel[c]) + reflected[c] * v.fresnel[c];
+    }
+    return result;
+}
+
+// --eval vertex: the vectors computed at the triangle's vertices, interpolated across it.
+shading_vectors interpolated_vectors(const scene& s, const precomputed& pre, const hit& h) {
+    const auto& tri = s.meshes[size_t(h.mesh)].triangles[size_t(h.triangle)];
+    const auto& at = pre.vertex_vectors[size_t(h.mesh)];
+    float w[3] = {1 - h.u - h.v, h.u, h.v};
+    shading_vectors v{};
+    for (int k = 0; k < 3; ++k) {
+        const shading_vectors& x = at[tri[size_t(k)]];
+        v.reflected += x.reflected * w[k];
+        for (int c = 0; c < 3; ++c) v.refracted[size_t(c)] += x.refracted[size_t(c)] * w[k];
+        v.fresnel += x.fresnel * w[k];
+    }
+    v.reflected = length(v.reflected) > 0 ? normalize(v.reflected) : v.reflected;
+    return v;
 }
 
 // The toon shader: three ramps, of n.v, n.L and (n.h)^s.
@@ -103,18 +150,16 @@ vec3 shade(const scene& s, const bvh& accel, const approx_options& o, const prec
         case material_type::lambertian:
             return sf.base_color * inv_pi * ambient_occlusion(s, accel, o, pre, *h, sf, rng) *
                    irradiance(s, o, pre, sf.ns);
-        case material_type::mirror: return sf.base_color * sample_bilinear(s.env, reflect(wo, sf.ns));
+        case material_type::mirror:
         case material_type::glossy:
-            return sf.base_color * sample_bilinear(pre.glossy.at(m.alpha), reflect(wo, sf.ns));
         case material_type::dielectric: {
-            vec3 n = dot(wo, sf.ns) >= 0 ? sf.ns : -sf.ns;  // the lecture's shader sees the outside only
-            vec3 etas = o.etas ? *o.etas : vec3(o.eta ? *o.eta : 1 / m.ior);
-            if (!o.etas && !o.eta && m.abbe > 0)
-                for (int c = 0; c < 3; ++c)
-                    etas[c] = 1 / ior_at_wavelength(m.ior, m.abbe, channel_wavelengths_nm[size_t(c)]);
-            vec3 result;
-            for (int c = 0; c < 3; ++c) result[c] = refraction_mapping(s.env, r.direction, n, etas[c], o, c);
-            return result * sf.base_color;
+            vec3 n = dot(wo, sf.ns) >= 0 ? sf.ns : -sf.ns;  // the lecture's shaders see the outside only
+            shading_vectors v = o.eval == evaluation::vertex ? interpolated_vectors(s, pre, *h)
+                                                             : vectors_at(wo, n, material_etas(m, o), o);
+            if (m.type == material_type::mirror) return sf.base_color * sample_bilinear(s.env, v.reflected);
+            if (m.type == material_type::glossy)
+                return sf.base_color * sample_bilinear(pre.glossy.at(m.alpha), v.reflected);
+            return refraction_mapping(s.env, v) * sf.base_color;
         }
     }
     return vec3(0);
@@ -172,8 +217,11 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
         ao_bake_options bake;
         bake.rays = o.ao_rays;
         bake.seed = o.seed;
-        for (int i = 0; i < int(s.meshes.size()); ++i)
-            pre.vertex_ao.push_back(bake_vertex_ao(s, accel, i, bake));
+        for (int i = 0; i < int(s.meshes.size()); ++i) {  // only Lambertian shading reads AO
+            bool diffuse =
+                s.materials[size_t(s.meshes[size_t(i)].material)].type == material_type::lambertian;
+            pre.vertex_ao.push_back(diffuse ? bake_vertex_ao(s, accel, i, bake) : std::vector<float>{});
+        }
         result.seconds_ao_bake = seconds_since(start);
     }
     start = clock_type::now();
@@ -181,6 +229,19 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
         if (lecture && m.type == material_type::glossy && !pre.glossy.count(m.alpha))
             pre.glossy.emplace(m.alpha, prefilter_glossy(s.env, m.alpha));
     result.seconds_glossy_prefilter = seconds_since(start);
+
+    if (lecture && o.eval == evaluation::vertex)
+        for (const mesh& m : s.meshes) {
+            // what the vertex shader computes, seen from the camera
+            const material& mat = s.materials[size_t(m.material)];
+            std::vector<vec3> normals = vertex_normals(m);
+            std::vector<shading_vectors>& at = pre.vertex_vectors.emplace_back(m.positions.size());
+            for (size_t v = 0; v < m.positions.size(); ++v) {
+                vec3 wo = normalize(s.camera.position - m.positions[v]);
+                vec3 n = dot(wo, normals[v]) >= 0 ? normals[v] : -normals[v];
+                at[v] = vectors_at(wo, n, material_etas(mat, o), o);
+            }
+        }
 
     start = clock_type::now();
     int width = s.film.width, height = s.film.height;

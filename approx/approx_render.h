@@ -19,6 +19,9 @@ enum class irradiance_source { sh9, map, exact };  // exact: the full convolutio
 enum class ao_source { vertex, pixel, none };
 enum class fresnel_model { schlick, exact };
 enum class shading_style { lecture, toon };
+/// Where the reflection and refraction vectors and the Fresnel ratio are computed: per pixel,
+/// or at the vertices and interpolated across the triangle, as the lecture's vertex shader does.
+enum class evaluation { pixel, vertex };
 
 /// The toon shader's three 1D ramps over [0, 1]: of n.v (the edge), of n.L (diffuse) and of
 /// (n.h)^shininess (specular); the colour is edge * (base colour * diffuse + specular).
@@ -46,6 +49,7 @@ struct approx_options {
     uint64_t seed = 0;
     int ao_rays = 256;
     shading_style style = shading_style::lecture;
+    evaluation eval = evaluation::pixel;
     toon_ramps toon;
 };
 

@@ -134,7 +134,8 @@ void add_bake_ao(CLI::App& app, bake_ao_args& a) {
 
 struct approx_args {
     iblab::approx_command_options options;
-    std::string irradiance = "sh9", ao = "vertex", fresnel = "schlick", etas, style = "lecture", ramps;
+    std::string irradiance = "sh9", ao = "vertex", fresnel = "schlick", etas, style = "lecture", ramps,
+                eval = "pixel";
     float eta = 0;
 };
 
@@ -168,6 +169,10 @@ void add_approx(CLI::App& app, approx_args& a) {
         ->capture_default_str();
     ap->add_option("--seed", a.options.approx.seed, "Seed (the same camera rays as iblab render's)")
         ->capture_default_str();
+    ap->add_option("--eval", a.eval,
+                   "pixel, or vertex (the vertex shader's vectors and Fresnel, interpolated)")
+        ->check(CLI::IsMember({"pixel", "vertex"}))
+        ->capture_default_str();
     ap->add_option("--style", a.style, "lecture (each material's trick) or toon")
         ->check(CLI::IsMember({"lecture", "toon"}))
         ->capture_default_str();
@@ -198,6 +203,7 @@ void run_approx(approx_args& a) {
         o.etas = e;
     }
     o.style = a.style == "toon" ? iblab::shading_style::toon : iblab::shading_style::lecture;
+    o.eval = a.eval == "vertex" ? iblab::evaluation::vertex : iblab::evaluation::pixel;
     if (!a.ramps.empty()) {
         std::vector<std::string> files;
         for (size_t start = 0;;) {

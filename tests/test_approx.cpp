@@ -116,3 +116,39 @@ TEST(approx, toon_shading_uses_its_ramps) {
 
 }  // namespace
 }  // namespace iblab
+
+namespace iblab {
+namespace {
+
+double mean_abs_difference(const image& a, const image& b) {
+    double sum = 0;
+    for (size_t i = 0; i < a.data.size(); ++i) sum += std::abs(double(a.data[i]) - double(b.data[i]));
+    return sum / double(a.data.size());
+}
+
+TEST(approx, vertex_evaluation_converges_to_pixel_evaluation) {
+    // Interpolating the vertex shader's vectors is exact in a furnace, close to per-pixel
+    // evaluation on a fine mesh and visibly off on a coarse one.
+    approx_options vertex;
+    vertex.eval = evaluation::vertex;
+    for (float v : approx_of(testing::glass(1.5f, 20), constant_envmap(vec3(1)), vertex).data)
+        ASSERT_NEAR(v, 1, 1e-5f);
+    for (float v : approx_of(testing::mirror(vec3(0.9f)), constant_envmap(vec3(1)), vertex).data)
+        ASSERT_NEAR(v, 0.9f, 1e-5f);
+    double difference[2];
+    int k = 0;
+    for (int segments : {256, 12}) {
+        scene s = testing::make_scene({testing::make_sphere({0, 0, 0}, 1, segments, segments / 2, true, 0)},
+                                      {testing::glass(1.5f)}, testing::linear_envmap(1, 0.8f),
+                                      sphere_camera(), 24, 24);
+        bvh accel(s);
+        image per_vertex = render_approx(s, accel, vertex).beauty;
+        image per_pixel = render_approx(s, accel, approx_options{}).beauty;
+        difference[k++] = mean_abs_difference(per_vertex, per_pixel);
+    }
+    EXPECT_LT(difference[0], 2e-3);
+    EXPECT_GT(difference[1], 5 * difference[0]);
+}
+
+}  // namespace
+}  // namespace iblab
