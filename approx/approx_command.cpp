@@ -26,6 +26,7 @@ void approx_command(const approx_command_options& options) {
         {"film", {{"width", s.film.width}, {"height", s.film.height}}},
         {"options",
          {{"irradiance", name(o.irradiance, {"sh9", "map", "exact"})},
+          {"window", to_string(o.window)},
           {"ao", name(o.ao, {"vertex", "pixel", "none"})},
           {"fresnel", name(o.fresnel, {"schlick", "exact"})},
           {"fresnel_power", o.fresnel_power},

@@ -37,6 +37,7 @@ struct shading_vectors {
 // What the per-frame shading reads, computed once.
 struct precomputed {
     sh9 light;
+    std::array<float, 3> window{1, 1, 1};
     vec3 toon_light;  // towards the key light
     envmap irradiance_map;
     std::vector<std::vector<float>> vertex_ao;                 // per mesh
@@ -69,7 +70,7 @@ float ambient_occlusion(const scene& s, const bvh& accel, const approx_options& 
 
 vec3 irradiance(const scene& s, const approx_options& o, const precomputed& pre, vec3 n) {
     switch (o.irradiance) {
-        case irradiance_source::sh9: return sh9_irradiance(pre.light, n);
+        case irradiance_source::sh9: return sh9_irradiance(pre.light, n, pre.window);
         case irradiance_source::map: return sample_bilinear(pre.irradiance_map, n);
         case irradiance_source::exact: return convolved_irradiance(s.env, n);
     }
@@ -191,6 +192,7 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
     precomputed pre;
     auto start = clock_type::now();
     pre.light = project_sh9(s.env);
+    pre.window = sh9_window_weights(pre.light, o.window);
     result.seconds_sh_projection = seconds_since(start);
     // the toon shader's light: the scene's directional light, else the environment's dominant
     // direction, the luminance of the SH band-1 vector (its coefficients of x, y, z)

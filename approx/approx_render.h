@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "approx/sh9.h"
 #include "renderer/bvh.h"
 #include "renderer/image.h"
 
@@ -40,6 +41,7 @@ std::vector<float> load_ramp(const std::string& path);
 
 struct approx_options {
     irradiance_source irradiance = irradiance_source::sh9;
+    sh_window window = sh_window::none;  // against the 9 terms' ringing
     ao_source ao = ao_source::vertex;
     fresnel_model fresnel = fresnel_model::schlick;
     float fresnel_power = 5;

@@ -49,6 +49,14 @@ void add_render(CLI::App& app, iblab::render_command_options& o, std::string& in
     render->add_flag("-q,--quiet", o.render.quiet, "No progress line");
 }
 
+iblab::sh_window parse_window(const std::string& name) {
+    using iblab::sh_window;
+    return name == "hann"           ? sh_window::hann
+           : name == "lanczos"      ? sh_window::lanczos
+           : name == "non-negative" ? sh_window::non_negative
+                                    : sh_window::none;
+}
+
 struct irradiance_args {
     iblab::irradiance_options options;
     std::string method = "sh9", window = "none", size = "128x64";
@@ -70,13 +78,9 @@ void add_irradiance(CLI::App& app, irradiance_args& a) {
 }
 
 void run_irradiance(irradiance_args& a) {
-    using iblab::sh_window;
     a.options.method =
         a.method == "convolve" ? iblab::irradiance_method::convolve : iblab::irradiance_method::sh9;
-    a.options.window = a.window == "hann"           ? sh_window::hann
-                       : a.window == "lanczos"      ? sh_window::lanczos
-                       : a.window == "non-negative" ? sh_window::non_negative
-                                                    : sh_window::none;
+    a.options.window = parse_window(a.window);
     if (std::sscanf(a.size.c_str(), "%dx%d", &a.options.width, &a.options.height) != 2)
         throw iblab::error("--size", "expected WxH, e.g. 128x64, not '" + a.size + "'");
     iblab::irradiance_command(a.options);
@@ -135,7 +139,7 @@ void add_bake_ao(CLI::App& app, bake_ao_args& a) {
 struct approx_args {
     iblab::approx_command_options options;
     std::string irradiance = "sh9", ao = "vertex", fresnel = "schlick", etas, style = "lecture", ramps,
-                eval = "pixel";
+                eval = "pixel", window = "none";
     float eta = 0;
 };
 
@@ -148,6 +152,9 @@ void add_approx(CLI::App& app, approx_args& a) {
         ->capture_default_str();
     ap->add_option("--irradiance", a.irradiance, "E(n) from sh9, map (convolved, bilinear) or exact (slow)")
         ->check(CLI::IsMember({"sh9", "map", "exact"}))
+        ->capture_default_str();
+    ap->add_option("--window", a.window, "SH ringing window for sh9: none, hann, lanczos, non-negative")
+        ->check(CLI::IsMember({"none", "hann", "lanczos", "non-negative"}))
         ->capture_default_str();
     ap->add_option("--ao", a.ao, "vertex (baked), pixel or none")
         ->check(CLI::IsMember({"vertex", "pixel", "none"}))
@@ -204,6 +211,7 @@ void run_approx(approx_args& a) {
     }
     o.style = a.style == "toon" ? iblab::shading_style::toon : iblab::shading_style::lecture;
     o.eval = a.eval == "vertex" ? iblab::evaluation::vertex : iblab::evaluation::pixel;
+    o.window = parse_window(a.window);
     if (!a.ramps.empty()) {
         std::vector<std::string> files;
         for (size_t start = 0;;) {
