@@ -18,13 +18,9 @@ std::vector<double> texel_weights(const envmap& env) {
 
 }  // namespace
 
-env_sampler::env_sampler(const envmap& env) : env_(&env) {
-    alias_table table(texel_weights(env));
-    total_ = table.total();
+env_sampler::env_sampler(const envmap& env) : env_(&env), table_(texel_weights(env)) {
     texels_.resize(size_t(env.texel_count()));
-    for (size_t i = 0; i < texels_.size(); ++i) texels_[i] = {env.texels[i], table.probability(int(i))};
-    slots_.resize(table.slot_count());
-    for (size_t k = 0; k < slots_.size(); ++k) slots_[k] = {table.threshold(k), table.alias(k)};
+    for (size_t i = 0; i < texels_.size(); ++i) texels_[i] = {env.texels[i], table_.probability(int(i))};
     if (env.layout == env_layout::latlong) {
         for (int row = 0; row < env.height; ++row)
             row_solid_angle_.push_back(float(texel_solid_angle(env, row * env.width)));
@@ -64,8 +60,7 @@ float env_sampler::jacobian(int texel, vec3 map_dir) const {
 
 std::optional<env_sampler::sample_result> env_sampler::sample(vec2 u_texel, vec2 u_point) const {
     if (empty()) return std::nullopt;
-    size_t k = slot(u_texel);
-    int texel = int(u_texel.y < slots_[k].threshold ? k : slots_[k].alias);
+    int texel = table_.sample(u_texel).index;
     const texel_entry& e = texels_[size_t(texel)];
     if (!(e.probability > 0)) return std::nullopt;
     // The direction must look up its own texel, through the same rotation and mapping as

@@ -22,11 +22,11 @@ class env_sampler {
         vec3 radiance;
         float pdf;  // solid angle
     };
-    /// u_texel picks the texel (as alias_table::sample does), u_point the direction within it.
+    /// u_texel picks the texel (by the alias table), u_point the direction within it.
     /// Empty when the map is black, or for the rare point outside an angular map's disk.
     std::optional<sample_result> sample(vec2 u_texel, vec2 u_point) const;
     float pdf(vec3 world_dir) const;
-    bool empty() const { return total_ <= 0; }
+    bool empty() const { return table_.total() <= 0; }
 
     /// Radiance from a direction and the pdf of sampling it, from one texel lookup.
     struct lookup_result {
@@ -47,8 +47,8 @@ class env_sampler {
     /// Starts loading what sample(u_texel, ...) will read, so that a caller can overlap the
     /// memory latency of a large map with ray traversal.
     void prefetch_sample(vec2 u_texel) const {
-        size_t k = slot(u_texel);
-        __builtin_prefetch(&slots_[k]);
+        table_.prefetch(u_texel);
+        size_t k = table_.slot_of(u_texel);  // the slot's own texel, mostly
         if (k < texels_.size()) __builtin_prefetch(&texels_[k]);
     }
 
@@ -58,23 +58,16 @@ class env_sampler {
     /// Whether point u of the texel surely looks up the texel itself, so that sample() may skip
     /// checking it.
     bool well_inside(int texel, vec2 u) const;
-    size_t slot(vec2 u_texel) const { return size_t(u_texel.x * float(slots_.size())); }
 
-    // A texel's radiance and probability side by side, so that a lookup reads 16 bytes; the
-    // alias table's slots (alias_table's own layout) in a table of their own.
+    // A texel's radiance and probability side by side, so that a lookup reads 16 bytes.
     struct texel_entry {
         vec3 radiance;
         float probability;
     };
-    struct slot_entry {
-        float threshold;  // slot k keeps texel k if u.y < threshold, else goes to alias
-        uint32_t alias;
-    };
 
     const envmap* env_;
-    double total_ = 0;
+    alias_table table_;  // picks the texel
     std::vector<texel_entry, huge_page_allocator<texel_entry>> texels_;
-    std::vector<slot_entry, huge_page_allocator<slot_entry>> slots_;  // a power-of-two count
     // lat-long only: every texel of a row has the same solid angle; the rows' bounding cos(theta)
     std::vector<float> row_solid_angle_, row_cos_theta_;
     std::vector<bool> row_well_inside_;  // rows tall enough in cos(theta) for well_inside()

@@ -5,6 +5,7 @@
 #include <span>
 #include <vector>
 
+#include "renderer/huge_pages.h"
 #include "renderer/math.h"
 
 namespace iblab {
@@ -42,25 +43,25 @@ class alias_table {
     };
     /// u.x picks a slot, u.y decides between the slot's own cell and its alias.
     sample_result sample(vec2 u) const {
-        const slot& s = slots_[size_t(u.x * float(slots_.size()))];
+        const slot& s = slots_[slot_of(u)];
         int index = u.y < s.threshold ? int(&s - slots_.data()) : int(s.alias);
         return {index, probabilities_[size_t(index)]};
     }
+    /// The slot sample(u) reads: the cell it gives unless it takes the alias (a padding slot,
+    /// beyond size(), always does).
+    size_t slot_of(vec2 u) const { return size_t(u.x * float(slots_.size())); }
+    /// Starts loading the slot that sample(u) will read.
+    void prefetch(vec2 u) const { __builtin_prefetch(&slots_[slot_of(u)]); }
     float probability(int index) const { return probabilities_[size_t(index)]; }
     int size() const { return int(probabilities_.size()); }
     double total() const { return total_; }
-
-    /// The table itself: slot k keeps cell k if u.y < threshold(k), else goes to alias(k).
-    size_t slot_count() const { return slots_.size(); }
-    float threshold(size_t slot) const { return slots_[slot].threshold; }
-    uint32_t alias(size_t slot) const { return slots_[slot].alias; }
 
   private:
     struct slot {
         float threshold;  // keep the slot's own cell if u.y < threshold
         uint32_t alias;
     };
-    std::vector<slot> slots_;
+    std::vector<slot, huge_page_allocator<slot>> slots_;  // read at random: huge pages
     std::vector<float> probabilities_;
     double total_ = 0;
 };
