@@ -51,10 +51,6 @@ uint32_t apply(const uint32_t (&table)[4][256], uint32_t index) {
 
 }  // namespace
 
-uint32_t owen_scramble(uint32_t value, uint32_t seed) {
-    return reverse_bits(laine_karras_permutation(reverse_bits(value), seed));
-}
-
 vec2 sobol_2d(uint32_t index) {
     return {float(reverse_bits(index) >> 8) * 0x1p-24f,
             float(apply(sobol_dim1.bytes, index) >> 8) * 0x1p-24f};
@@ -68,8 +64,9 @@ sampler::sampler(uint64_t seed, uint64_t pixel, uint32_t sample_index)
 vec2 sampler::next2d() {
     int draw = draw_++;
     if (draw >= stratified_draws) return {to_unit_float(rng_.next()), to_unit_float(rng_.next())};
-    // owen_scramble(v, s) = reverse(permute(reverse(v), s)), written out to skip the reversals
-    // that cancel: the index is shuffled, then each coordinate of its Sobol point scrambled.
+    // Owen scrambling of v with seed s is reverse(permute(reverse(v), s)); written out here to skip
+    // the reversals that cancel: the index is shuffled, then each coordinate of its Sobol point
+    // scrambled.
     uint64_t h = hash(pixel_seed_, uint64_t(draw));
     uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, uint32_t(h)));
     uint32_t x = reverse_bits(laine_karras_permutation(index, uint32_t(h >> 32)));

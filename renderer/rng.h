@@ -64,7 +64,5 @@ class sampler {
 
 /// The 2D Sobol point of an index, before scrambling (dimensions 0 and 1).
 vec2 sobol_2d(uint32_t index);
-/// Nested uniform scrambling of a 32-bit value (Owen scrambling in base 2, hash-based).
-uint32_t owen_scramble(uint32_t value, uint32_t seed);
 
 }  // namespace iblab
