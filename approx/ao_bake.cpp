@@ -7,7 +7,6 @@
 #include <tbb/parallel_for.h>
 #include <tiny_gltf.h>
 
-#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -18,6 +17,7 @@
 #include "renderer/output_files.h"
 #include "renderer/rng.h"
 #include "renderer/sampling.h"
+#include "renderer/stopwatch.h"
 #include "version.h"
 
 namespace iblab {
@@ -83,7 +83,7 @@ void bake_ao_command(const std::string& input, const std::string& output, const 
     if (model.buffers.empty()) model.buffers.emplace_back();
     std::vector<unsigned char>& bytes = model.buffers[0].data;
 
-    auto start = std::chrono::steady_clock::now();
+    auto start = stopwatch_clock::now();
     std::map<std::pair<int, int>, bool> baked;
     uint64_t rays = 0;
     for (int i = 0; i < int(s.meshes.size()); ++i) {
@@ -112,7 +112,7 @@ void bake_ao_command(const std::string& input, const std::string& output, const 
         model.meshes[size_t(m.gltf_mesh)].primitives[size_t(m.gltf_primitive)].attributes["_AO"] =
             int(model.accessors.size()) - 1;
     }
-    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double seconds = seconds_since(start);
 
     nlohmann::json info = {
         {"program", "iblab bake-ao"},

@@ -4,7 +4,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 
 #include "approx/ao_bake.h"
@@ -16,15 +15,11 @@
 #include "renderer/dispersion.h"
 #include "renderer/integrator.h"
 #include "renderer/render.h"
+#include "renderer/stopwatch.h"
 
 namespace iblab {
 
 namespace {
-
-using clock_type = std::chrono::steady_clock;
-double seconds_since(clock_type::time_point t) {
-    return std::chrono::duration<double>(clock_type::now() - t).count();
-}
 
 // What the lecture's vertex (or pixel) shader computes for the environment lookups: the
 // reflection vector, one refraction vector and one Fresnel ratio per channel.
@@ -190,7 +185,7 @@ vec3 glsl_refract(vec3 i, vec3 n, float eta) {
 approx_result render_approx(const scene& s, const bvh& accel, const approx_options& o) {
     approx_result result;
     precomputed pre;
-    auto start = clock_type::now();
+    auto start = stopwatch_clock::now();
     pre.light = project_sh9(s.env);
     pre.window = sh9_window_weights(pre.light, o.window);
     result.seconds_sh_projection = seconds_since(start);
@@ -209,13 +204,13 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
         if (length(band1) > 0) pre.toon_light = normalize(band1);
     }
     if (o.style == shading_style::lecture && o.irradiance == irradiance_source::map) {
-        start = clock_type::now();
+        start = stopwatch_clock::now();
         pre.irradiance_map = convolve_irradiance(s.env, 128, 64);
         result.seconds_convolution = seconds_since(start);
     }
     const bool lecture = o.style == shading_style::lecture;  // the toon shader needs neither AO nor maps
     if (lecture && o.ao == ao_source::vertex) {
-        start = clock_type::now();
+        start = stopwatch_clock::now();
         ao_bake_options bake;
         bake.rays = o.ao_rays;
         bake.seed = o.seed;
@@ -226,7 +221,7 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
         }
         result.seconds_ao_bake = seconds_since(start);
     }
-    start = clock_type::now();
+    start = stopwatch_clock::now();
     for (const material& m : s.materials)
         if (lecture && m.type == material_type::glossy && !pre.glossy.count(m.alpha))
             pre.glossy.emplace(m.alpha, prefilter_glossy(s.env, m.alpha));
@@ -245,7 +240,7 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
             }
         }
 
-    start = clock_type::now();
+    start = stopwatch_clock::now();
     int width = s.film.width, height = s.film.height;
     result.beauty = image(width, height, 3);
     float tan_half_fov = std::tan(s.camera.yfov / 2);

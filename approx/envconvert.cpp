@@ -2,7 +2,6 @@
 
 #include <fmt/core.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -10,6 +9,7 @@
 #include "renderer/error.h"
 #include "renderer/image.h"
 #include "renderer/output_files.h"
+#include "renderer/stopwatch.h"
 #include "version.h"
 
 namespace iblab {
@@ -103,9 +103,9 @@ void envconvert_command(const envconvert_options& options) {
     if (width < 1 || height < 1 || size_t(width) * size_t(height) * 6 > max_env_texels)
         throw error("--size", fmt::format("{}x{} is out of range", width, height));
 
-    auto start = std::chrono::steady_clock::now();
+    auto start = stopwatch_clock::now();
     envmap out = convert_envmap(source, options.to, width, height);
-    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double seconds = seconds_since(start);
     image pixels = envmap_image(out);
 
     nlohmann::json info = {

@@ -2,7 +2,6 @@
 
 #include <fmt/core.h>
 
-#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -10,17 +9,12 @@
 #include "renderer/error.h"
 #include "renderer/image.h"
 #include "renderer/output_files.h"
+#include "renderer/stopwatch.h"
 #include "version.h"
 
 namespace iblab {
 
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 void irradiance_command(const irradiance_options& options) {
     namespace fs = std::filesystem;
@@ -30,12 +24,12 @@ void irradiance_command(const irradiance_options& options) {
         throw error("--size", fmt::format("{}x{} is out of range", options.width, options.height));
     envmap env = load_envmap(options.input, options.format);
 
-    auto start = std::chrono::steady_clock::now();
+    auto start = stopwatch_clock::now();
     sh9 light = project_sh9(env);
     double projection_seconds = seconds_since(start);
     std::array<float, 3> window = sh9_window_weights(light, options.window);
 
-    start = std::chrono::steady_clock::now();
+    start = stopwatch_clock::now();
     envmap irradiance;
     if (options.method == irradiance_method::convolve) {
         irradiance = convolve_irradiance(env, options.width, options.height);

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "renderer/error.h"
+#include "renderer/stopwatch.h"
 
 namespace iblab {
 
@@ -128,11 +129,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
     IBLAB_CHECK(options.spp > 0);
     const int width = s.film.width, height = s.film.height;
     const size_t pixels = size_t(width) * height;
-    using clock = std::chrono::steady_clock;
-    auto start = clock::now();
-    auto seconds_since = [](clock::time_point t) {
-        return std::chrono::duration<double>(clock::now() - t).count();
-    };
+    auto start = stopwatch_clock::now();
     env_sampler env(s.env);
     render_context ctx{s, accel, env};
     auto wants = [&](aov_kind k) {
