@@ -31,8 +31,8 @@ endforeach()
 
 add_subdirectory(renderer)
 add_subdirectory(approx)
-add_subdirectory(compare)
 add_subdirectory(farm)
+add_subdirectory(compare)
 add_subdirectory(cli)
 
 option(IBLAB_FUZZ "libFuzzer targets (clang)" OFF)

@@ -355,9 +355,15 @@ void add_study(CLI::App& app) {
                                         "Render the reference until its relative standard error is this")
                              ->check(CLI::PositiveNumber)
                              ->capture_default_str();
-    st->add_option("--reference-time", o.reference.time_budget, "Render the reference for this many seconds")
-        ->check(CLI::PositiveNumber)
-        ->excludes(noise);
+    CLI::Option* time = st->add_option("--reference-time", o.reference.time_budget,
+                                       "Render the reference for this many seconds")
+                            ->check(CLI::PositiveNumber)
+                            ->excludes(noise);
+    st->add_option("--references-from", o.reference.farm_plan,
+                   "The path halves from this `iblab farm` plan folder (each card must be in the plan, "
+                   "merged); the direct render and the ladder are rendered here")
+        ->excludes(noise)
+        ->excludes(time);
     st->add_option("--reference-max-seconds", o.reference.max_seconds,
                    "With --reference-noise: stop there even if the noise is not reached")
         ->check(CLI::PositiveNumber)

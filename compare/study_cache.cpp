@@ -71,7 +71,8 @@ std::string default_cache_dir() {
     return "/tmp/iblab-cache/study";
 }
 
-std::string reference_cache_key(const std::string& card, const scene& s, const reference_options& o) {
+std::string reference_cache_key(const std::string& card, const scene& s, const reference_options& o,
+                                const std::vector<std::string>& farm_halves) {
     fnv1a h;
     h.add_file(card);
     std::ifstream in(card);
@@ -81,6 +82,7 @@ std::string reference_cache_key(const std::string& card, const scene& s, const r
              gltf_files((fs::path(card).parent_path() / j["gltf"].get<std::string>()).string()))
             h.add_file(f);
     if (!s.env.file.empty() && fs::exists(s.env.file)) h.add_file(s.env.file);
+    for (const std::string& f : farm_halves) h.add_file(f);
     h.add(fmt::format("{}x{} noise {} time {} depth {} direct {} max {} {} version {}", s.film.width,
                       s.film.height, o.noise_target, o.time_budget, o.max_depth, o.direct_spp, o.max_seconds,
                       o.max_spp_per_half, IBLAB_VERSION));
@@ -134,6 +136,8 @@ std::optional<study_reference> read_cached_reference(const std::string& folder) 
         r.mesh_id = layer_of(file("direct_a.exr"), "mesh_id");
         r.direct_spp = meta.at("direct_spp");
         r.direct_seconds = meta.at("direct_seconds");
+        r.farm_plan = meta.value("farm_plan", "");
+        r.farm_halves = meta.value("farm_halves", std::vector<std::string>{});
         for (const json& step : meta.at("ladder"))
             r.ladder.push_back({step.at("spp"), step.at("seconds"),
                                 layer_of(file(fmt::format("ladder_{}.exr", step.at("spp").get<int>())), "")});
@@ -168,6 +172,8 @@ void write_cached_reference(const std::string& folder, const study_reference& r)
                      {"noise", r.noise},
                      {"direct_spp", r.direct_spp},
                      {"direct_seconds", r.direct_seconds},
+                     {"farm_plan", r.farm_plan},
+                     {"farm_halves", r.farm_halves},
                      {"ladder", ladder}};
         write_text(file("meta.json"), meta.dump(2) + "\n");
         fs::remove_all(final_path, ignored);

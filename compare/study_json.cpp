@@ -89,6 +89,9 @@ json scene_json(const scene_study& s) {
         {"time_budget", ref.time_budget > 0 ? json(ref.time_budget) : json(nullptr)},
         {"cached", ref.cached},
         {"cache_key", ref.cache_key},
+        {"source", ref.farm_plan.empty()
+                       ? json{{"kind", "study"}}
+                       : json{{"kind", "farm"}, {"plan", ref.farm_plan}, {"halves", ref.farm_halves}}},
         {"flip_between_halves", s.flip_between_halves},
         {"direct", {{"spp", 2 * ref.direct_spp}, {"halves", 2}, {"seconds", ref.direct_seconds}}},
         {"images",

@@ -4,10 +4,14 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "compare/noise_floor.h"
 #include "compare/study_cache.h"
+#include "farm/references.h"
+#include "renderer/error.h"
 #include "renderer/render.h"
+#include "renderer/render_command.h"
 #include "renderer/rng.h"
 #include "renderer/stopwatch.h"
 
@@ -118,6 +122,53 @@ void render_halves(const scene& s, const bvh& accel, const reference_options& o,
                              r.noise));
 }
 
+// The farm's two halves of `card`, each checked to be a path render of this very scene (its
+// content's fingerprint, the film, the integrator and the depth the study asks for).
+struct farm_halves {
+    image a, b;
+    int spp_per_half = 0;
+    double seconds = 0;  // the merged renders' own rendering time, both halves
+    std::vector<std::string> files;
+};
+
+farm_halves read_farm_halves(const scene& s, const std::string& card, const reference_options& o) {
+    const farm_reference found = require_farm_reference(o.farm_plan, card);
+    render_command_options wanted_render;
+    wanted_render.scene.path = card;
+    wanted_render.render = options_for(o, integrator_type::path, found.spp_per_half, 0);
+    const nlohmann::json wanted = render_identity(s, wanted_render);
+    farm_halves out;
+    out.spp_per_half = found.spp_per_half;
+    out.files = {found.half_a, found.half_b};
+    for (const std::string& file : out.files) {
+        std::ifstream in(file + ".json");
+        const nlohmann::json info = nlohmann::json::parse(in, nullptr, false);
+        const nlohmann::json identity = info.is_object() ? info.value("identity", nlohmann::json()) : nullptr;
+        if (!identity.is_object()) throw error(file + ".json", "no identity of what was rendered");
+        for (const char* key : {"fingerprint", "film", "integrator", "max_depth"})
+            if (identity.value(key, nlohmann::json()) != wanted[key])
+                throw error(
+                    file, fmt::format("the farm rendered it with {} {}, this study needs {} (a scene "
+                                      "changed since, or other options: plan it again)",
+                                      key, identity.value(key, nlohmann::json()).dump(), wanted[key].dump()));
+        out.seconds += info.value("seconds", 0.0);
+    }
+    out.a = read_image(found.half_a);
+    out.b = read_image(found.half_b);
+    return out;
+}
+
+// The path tracer's convergence: 1, 4, 16 ... spp up to `last`, each an independent render.
+void render_ladder(const scene& s, const bvh& accel, const reference_options& o, int last, study_reference& r,
+                   const std::function<void(const std::string&)>& progress) {
+    for (int spp = 1; spp <= last; spp *= 4) {
+        render_result step =
+            render(s, accel, options_for(o, integrator_type::path, spp, hash(seed_ladder, uint64_t(spp))));
+        r.ladder.push_back({spp, step.seconds, step.beauty});
+        if (progress) progress(fmt::format("convergence ladder: {} spp in {:.2f} s", spp, step.seconds));
+    }
+}
+
 }  // namespace
 
 pixel_mask object_mask(const image& material_id) {
@@ -144,7 +195,13 @@ study_reference make_reference(const scene& s, const bvh& accel, const std::stri
                                const std::function<void(const std::string&)>& progress) {
     namespace fs = std::filesystem;
     const bool cache = !card.empty();  // a scene made in code has no files to key it by
-    const std::string key = cache ? reference_cache_key(card, s, o) : "";
+    std::optional<farm_halves> farm;
+    if (!o.farm_plan.empty()) {
+        if (card.empty()) throw error("", "a farm's reference needs the scene's card");
+        farm = read_farm_halves(s, card, o);
+    }
+    const std::string key =
+        cache ? reference_cache_key(card, s, o, farm ? farm->files : std::vector<std::string>{}) : "";
     const std::string folder =
         (fs::path(o.cache_dir.empty() ? default_cache_dir() : o.cache_dir) / key).string();
     study_reference r;
@@ -162,18 +219,26 @@ study_reference make_reference(const scene& s, const bvh& accel, const std::stri
         r.direct_seconds *= 2;  // the second half takes as long as the first
         r.direct_spp = o.direct_spp;
         pixel_mask objects = object_mask(r.material_id);
-        render_halves(s, accel, o, objects, r, progress);
-        // the ladder: 1, 4, 16 ... spp up to the halves' own
-        for (int spp = 1; spp <= r.spp_per_half; spp *= 4) {
-            render_result step = render(
-                s, accel, options_for(o, integrator_type::path, spp, hash(seed_ladder, uint64_t(spp))));
-            r.ladder.push_back({spp, step.seconds, step.beauty});
-            if (progress) progress(fmt::format("convergence ladder: {} spp in {:.2f} s", spp, step.seconds));
+        if (farm) {
+            r.half_a = std::move(farm->a);
+            r.half_b = std::move(farm->b);
+            r.spp_per_half = farm->spp_per_half;
+            r.seconds = farm->seconds;
+            r.noise = reference_noise(r.half_a, r.half_b, objects);
+            r.farm_plan = std::filesystem::absolute(o.farm_plan).string();
+            r.farm_halves = farm->files;
+            if (progress)
+                progress(fmt::format("reference: the farm's 2 x {} spp ({}), noise {:.4f}", r.spp_per_half,
+                                     r.farm_plan, r.noise));
+            render_ladder(s, accel, o, std::max(1, r.spp_per_half / farm_ladder_divisor), r, progress);
+        } else {
+            render_halves(s, accel, o, objects, r, progress);
+            render_ladder(s, accel, o, r.spp_per_half, r, progress);
         }
     }
     r.cache_key = key;
-    r.noise_target = o.time_budget > 0 ? 0 : o.noise_target;
-    r.time_budget = o.time_budget;
+    r.noise_target = farm || o.time_budget > 0 ? 0 : o.noise_target;
+    r.time_budget = farm ? 0 : o.time_budget;
     r.average = iblab::average_of(r.half_a, r.half_b);
     r.direct = average_of(r.direct_a, r.direct_b);
     if (cache && !r.cached) write_cached_reference(folder, r);

@@ -25,6 +25,9 @@ struct reference_options {
     int threads = 0;
     bool fresh = false;     // ignore (and overwrite) a cached reference
     std::string cache_dir;  // empty: default_cache_dir()
+    // The path halves from a farm's plan folder (`iblab farm`, farm/references.h) instead of
+    // rendering them; the direct render and the ladder are still rendered here.
+    std::string farm_plan;
 };
 
 /// One rung of the convergence ladder: a path render of `spp` samples, independent of the halves.
@@ -50,6 +53,8 @@ struct study_reference {
     image material_id, mesh_id;  // one channel, the renderer's id layers
     std::vector<ladder_step> ladder;
     double noise_target = 0, time_budget = 0;  // what it was asked for
+    std::string farm_plan;                     // where the halves came from ("": rendered here)
+    std::vector<std::string> farm_halves;      // the farm's merged EXRs, seed 0 and seed 1
     bool cached = false;
     std::string cache_key;
 };
@@ -58,8 +63,10 @@ struct study_reference {
 std::string default_cache_dir();
 
 /// A hash of everything the reference depends on: the card and every file it names (glTF,
-/// buffers, images, the environment map), the film, the options and the program version.
-std::string reference_cache_key(const std::string& card, const scene& s, const reference_options& options);
+/// buffers, images, the environment map), the farm's halves if they come from a farm, the film,
+/// the options and the program version.
+std::string reference_cache_key(const std::string& card, const scene& s, const reference_options& options,
+                                const std::vector<std::string>& farm_halves = {});
 
 /// The relative standard error of R = (A + B) / 2 per object pixel, |A - B| / (A + B) of the
 /// luminance, its median over the mask divided by 0.6745 (the median of |N(0, 1)|, so that a
@@ -69,7 +76,15 @@ double reference_noise(const image& a, const image& b, const pixel_mask& objects
 /// Every pixel that is not pure background in the id layer.
 pixel_mask object_mask(const image& material_id);
 
-/// The reference of a scene, from the cache or rendered (and then cached).
+/// The ladder of a farm's reference stops at this fraction of its spp per half (the largest power
+/// of 4 within it): the halves are rendered elsewhere, and a ladder up to their own spp would cost
+/// this machine more than half of one of them.
+inline constexpr int farm_ladder_divisor = 16;
+
+/// The reference of a scene, from the cache or rendered (and then cached). With
+/// options.farm_plan, the halves are the farm's merged renders of `card`, checked to be of this
+/// scene (its content, film, integrator and depth): an iblab::error names the file and what differs,
+/// or what the farm has not finished.
 study_reference make_reference(const scene& s, const bvh& accel, const std::string& card,
                                const reference_options& options,
                                const std::function<void(const std::string&)>& progress);

@@ -562,8 +562,15 @@ def reference_block(scene, folder):
         quality += f", target {fmt_number(target)}: {'met' if met else '<b>not met</b>'}"
     if budget_s is not None:
         quality += f", time budget {fmt_seconds(budget_s)}"
-    cached = ("from the cache (rendered by an earlier study of the same scene files and options)" if ref["cached"]
-              else "rendered by this study")
+    source = ref.get("source") or {"kind": "study"}
+    if source.get("kind") == "farm":
+        halves = ", ".join(f"<code>{esc(os.path.basename(h))}</code>" for h in source.get("halves", []))
+        origin = (f"the halves rendered by the farm of <code>{esc(source.get('plan', ''))}</code> ({halves}; "
+                  f"their rendering time, summed over the shards), the direct render and the ladder here")
+    else:
+        origin = "rendered by this study"
+    cached = (f"from the cache (made by an earlier study of the same scene files and options: {origin})"
+              if ref["cached"] else origin)
     key = ref.get("cache_key")
     direct = ref.get("direct") or {}
     lines = [

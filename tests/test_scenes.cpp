@@ -1,5 +1,7 @@
 #include "tests/test_scenes.h"
 
+#include <string>
+
 namespace iblab::testing {
 
 mesh make_sphere(vec3 centre, float radius, int segments, int rings, bool smooth, int material) {
@@ -56,6 +58,21 @@ envmap linear_envmap(float a, float b, int width, int height) {
             env.texels[size_t(row * width + col)] = vec3(a + b * (y0 + y1) / 2);
     }
     return env;
+}
+
+image box_reduced(const image& img, int width) {
+    const int k = img.width / width;
+    image small(width, img.height / k, img.channels);
+    for (int y = 0; y < small.height * k; ++y)
+        for (int x = 0; x < width * k; ++x)
+            for (int c = 0; c < img.channels; ++c)
+                small.at(x / k, y / k, c) += img.at(x, y, c) / float(k * k);
+    return small;
+}
+
+void write_small_sunrise(const std::string& path) {
+    image small = box_reduced(read_image(std::string(IBLAB_TEST_DATA) + "/sunrise.exr"), 64);
+    write_exr(path, {{"", &small}});
 }
 
 material lambertian(vec3 albedo) {

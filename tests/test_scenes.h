@@ -1,6 +1,7 @@
 // Scenes built in code for the analytic tests.
 #pragma once
 
+#include "renderer/image.h"
 #include "renderer/scene.h"
 
 namespace iblab::testing {
@@ -18,6 +19,13 @@ scene make_scene(std::vector<mesh> meshes, std::vector<material> materials, envm
 /// A lat-long map of L(w) = a + b w.y, each texel holding the exact mean of L over it (y is
 /// uniform in z = cos(theta) within a row): E(n) = pi (a + b n.y / 3).
 envmap linear_envmap(float a, float b, int width = 256, int height = 128);
+
+/// The image box-filtered down to `width` (its width a multiple of it; the height follows).
+image box_reduced(const image& img, int width);
+
+/// The test map (tests/data/sunrise.exr) box-filtered to 64 x 32 and written to `path`: a real
+/// map small enough for a study on a tiny film.
+void write_small_sunrise(const std::string& path);
 
 material lambertian(vec3 albedo);
 material mirror(vec3 reflectance = vec3(1));

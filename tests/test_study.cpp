@@ -44,12 +44,7 @@ study_options small_options(const testing::temp_dir& dir) {
 TEST(study, a_small_study_end_to_end) {
     testing::temp_dir dir;
     // the default scene's five materials on a tiny film, under the test map box-reduced to 64 x 32
-    image sunrise = read_image(std::string(IBLAB_TEST_DATA) + "/sunrise.exr"), small(64, 32, 3);
-    const int k = sunrise.width / 64;
-    for (int y = 0; y < 32 * k; ++y)
-        for (int x = 0; x < 64 * k; ++x)
-            for (int c = 0; c < 3; ++c) small.at(x / k, y / k, c) += sunrise.at(x, y, c) / float(k * k);
-    write_exr(dir.file("sky.exr"), {{"", &small}});
+    testing::write_small_sunrise(dir.file("sky.exr"));
     std::string card = dir.file("tiny.json");
     std::ofstream(card) << json{{"gltf", std::string(IBLAB_SCENES) + "/default.glb"},
                                 {"environment", {{"file", dir.file("sky.exr")}}},
