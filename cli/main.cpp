@@ -374,6 +374,9 @@ void add_study(CLI::App& app) {
         ->capture_default_str();
     st->add_flag("--fresh", o.reference.fresh, "Render the reference again even if it is cached");
     st->add_option("--cache", o.reference.cache_dir, "The reference cache (default: ~/.cache/iblab/study)");
+    add_enum_option(st, "--sweeps", o.sweeps,
+                    "The stability sweeps the scenes' materials call for, into the report: " +
+                        enum_name_text<iblab::study_sweep_size>());
     st->add_option("--repeats", o.frame_repeats, "Frames timed per variant (the median is kept)")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();

@@ -115,6 +115,7 @@ study_result run_study(const study_options& o) {
             throw error(card, "another card of the study has the same name '" + name + "' (images/<name>/)");
         names.push_back(name);
     }
+    std::vector<sweep_scene> sweep_scenes;
     for (const std::string& card : o.cards) {
         scene_request request;
         request.path = card;
@@ -123,7 +124,9 @@ study_result run_study(const study_options& o) {
         scene s = load_scene(request);
         bvh accel(s);
         r.scenes.push_back(study_scene(s, accel, std::filesystem::path(card).stem().string(), card, o));
+        sweep_scenes.push_back({r.scenes.back().name, s.env.file, r.scenes.back().materials});
     }
+    r.sweeps = run_study_sweeps(sweep_scenes, o.sweeps, o.progress);
     return r;
 }
 

@@ -15,6 +15,7 @@
 #include "compare/study_decomposition.h"
 #include "compare/study_recommendation.h"
 #include "compare/study_reference.h"
+#include "compare/study_sweeps.h"
 #include "compare/study_variants.h"
 
 namespace iblab {
@@ -23,9 +24,10 @@ struct study_options {
     std::vector<std::string> cards;
     study_budget budget;
     reference_options reference;
-    std::optional<int> width, height;                  // film size overrides
-    int frame_repeats = 3;                             // per-frame time: the median of this many frames
-    std::function<void(const std::string&)> progress;  // one line per step; empty: silent
+    std::optional<int> width, height;                   // film size overrides
+    int frame_repeats = 3;                              // per-frame time: the median of this many frames
+    study_sweep_size sweeps = study_sweep_size::quick;  // the stability sweeps the materials call for
+    std::function<void(const std::string&)> progress;   // one line per step; empty: silent
 };
 
 /// A rung of the convergence ladder against the reference.
@@ -58,6 +60,7 @@ struct study_result {
     std::string cpu;  // lscpu's model name and the threads used
     study_budget budget;
     std::vector<scene_study> scenes;
+    std::vector<study_sweep> sweeps;  // those the scenes' materials call for (study_sweep_table)
 };
 
 /// One scene's study; `card` keys the reference cache (empty: a scene made in code, not cached).

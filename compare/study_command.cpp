@@ -89,6 +89,11 @@ void study_command(const study_options& options, const std::string& output) {
     try {
         fs::create_directories(temp);
         for (const scene_study& s : result.scenes) write_images(s, temp);
+        for (size_t i = 0; i < result.sweeps.size(); ++i) {
+            const fs::path folder = temp / study_sweep_folder(result.sweeps, i);
+            fs::create_directories(folder);
+            write_sweep_charts(result.sweeps[i].result, folder.string());
+        }
         write_text((temp / "results.json").string(), to_json(result).dump(2) + "\n");
         run_report(report_script(), temp.string());
         // the old study out of the way, the new one in, the old one removed

@@ -194,11 +194,46 @@ json scene_json(const scene_study& s) {
             {"fits", fits}};
 }
 
+json sweep_json(const std::vector<study_sweep>& sweeps, size_t i) {
+    const study_sweep& sw = sweeps[i];
+    const sweep_result& r = sw.result;
+    const std::string folder = study_sweep_folder(sweeps, i);
+    json scenes = json::array(), crossings = json::array(), images = json::object(), charts = json::array();
+    for (const study_sweep::reason& why : sw.scenes)
+        scenes.push_back({{"scene", why.scene}, {"why", why.why}});
+    for (const sweep_crossing& c : r.crossings) {
+        json row = {{"method", c.method},
+                    {"condition", c.condition},
+                    {"metric", c.metric},
+                    {"threshold", c.threshold},
+                    {"first_exceeds_at", c.at ? json(*c.at) : json(nullptr)}};
+        if (!c.at) row["first_exceeds_at_note"] = "never over the swept range";
+        crossings.push_back(row);
+    }
+    for (const sweep_chart& c : r.charts) {
+        images[c.name] = folder + "/" + c.name + ".png";
+        charts.push_back({{"name", c.name}, {"title", c.title}, {"svg", folder + "/" + c.name + ".svg"}});
+    }
+    return {{"sweep", to_string(r.kind)},
+            {"environment", sw.environment},
+            {"quick", r.quick},
+            {"swept", r.swept},
+            {"for", scenes},
+            {"summary", r.summary},
+            {"crossings", crossings},
+            {"non_finite", r.non_finite},
+            {"seconds", r.seconds},
+            {"charts", charts},
+            {"images", images}};
+}
+
 }  // namespace
 
 json to_json(const study_result& r) {
     json scenes = json::array();
     for (const scene_study& s : r.scenes) scenes.push_back(scene_json(s));
+    json sweeps = json::array();
+    for (size_t i = 0; i < r.sweeps.size(); ++i) sweeps.push_back(sweep_json(r.sweeps, i));
     return {
         {"schema_version", 1},
         {"iblab_version", IBLAB_VERSION},
@@ -209,7 +244,7 @@ json to_json(const study_result& r) {
          "16 "
          "+ 20 ao_rays (in filtered environment lookups), averaged over the film by the material coverage"},
         {"scenes", scenes},
-        {"sweeps", json::array()}};
+        {"sweeps", sweeps}};
 }
 
 }  // namespace iblab

@@ -158,6 +158,18 @@ def check_results(folder, results):
         closest = rec.get("closest")
         if closest is not None and closest not in ids:
             raise ReportError(f"{where}.recommendation.closest {closest!r} is no variant of the scene")
+    for i, sw in enumerate(results.get("sweeps", [])):
+        w = f"sweeps[{i}]"
+        need(sw, "sweep", w, str)
+        need(sw, "summary", w, str)
+        if need_number(sw, "non_finite", w) != 0:
+            raise ReportError(f"{w}: the sweep {sw['sweep']} found non-finite values")
+        for j, f in enumerate(need(sw, "for", w, list)):
+            if need(f, "scene", f"{w}.for[{j}]", str) not in names:
+                raise ReportError(f"{w}.for[{j}].scene {f['scene']!r} is no scene of the study")
+            need(f, "why", f"{w}.for[{j}]", str)
+        for name, path in need(sw, "images", w, dict).items():
+            check_image(folder, path, f"{w}.images.{name}")
     return results
 
 
@@ -676,7 +688,7 @@ def fits_block(scene):
     return "".join(out)
 
 
-def scene_section(scene, charts, budget, folder):
+def scene_section(results, scene, charts, budget, folder):
     sid = esc(scene["name"])
     chart = charts[scene["name"]]
 
@@ -709,7 +721,63 @@ def scene_section(scene, charts, budget, folder):
 {fig("convergence", "the ground truth's convergence")}
 {convergence_table(scene)}
 {fits_block(scene)}
+{scene_sweeps_block(results, scene)}
 </section>"""
+
+
+def sweeps_for(results, scene_name):
+    """The study's sweeps that name this scene, with why."""
+    out = []
+    for sw in results.get("sweeps", []):
+        for f in sw["for"]:
+            if f["scene"] == scene_name:
+                out.append((sw, f["why"]))
+    return out
+
+
+def sweep_anchor(sw):
+    return "sweep-" + esc(sw["sweep"] + ("-" + os.path.splitext(os.path.basename(sw["environment"]))[0]
+                                         if sw.get("environment") else ""))
+
+
+def scene_sweeps_block(results, scene):
+    rows = sweeps_for(results, scene["name"])
+    if not rows:
+        return ""
+    items = "".join(f'<li><a href="#{sweep_anchor(sw)}">{esc(sw["sweep"])}</a>: {esc(why)}</li>' for sw, why in rows)
+    return f"<h3>Where the tricks break</h3><p>The stability sweeps this scene's materials call for:</p><ul>{items}</ul>"
+
+
+def sweeps_section(results, folder):
+    sweeps = results.get("sweeps", [])
+    if not sweeps:
+        return ""
+    out = ['<section id="sweeps"><h2>Stability sweeps: where each trick breaks</h2>'
+           '<p class="dim">Each sweep varies the one quantity that breaks a method and measures every method '
+           "against the exact formula or the ground truth along it (iblab sweep; the numbers are in results.json, "
+           "the full curves in <code>iblab sweep NAME -o DIR</code>'s own results).</p>"]
+    for sw in sweeps:
+        env = sw.get("environment")
+        where = f" under {esc(os.path.basename(env))}" if env else ""
+        scenes = ", ".join(esc(f["scene"]) for f in sw["for"])
+        size = "quick size" if sw.get("quick") else "full size"
+        crossings = []
+        for c in sw.get("crossings", []):
+            at = c.get("first_exceeds_at")
+            crossings.append("<tr>" + "".join(f"<td>{esc(x)}</td>" for x in (
+                c.get("method", ""), c.get("condition", ""), f"{c.get('metric', '')} > {fmt_number(c.get('threshold'))}",
+                "never" if at is None else fmt_number(at))) + "</tr>")
+        table = (f"<table><thead><tr><th>method</th><th>condition</th><th>threshold</th><th>first exceeded at</th>"
+                 f"</tr></thead><tbody>{''.join(crossings)}</tbody></table>" if crossings else "")
+        figs = "".join(
+            f'<figure class="chart"><img alt="{esc(name)}" src="{data_uri(check_image(folder, path, name))}"></figure>'
+            for name, path in sw["images"].items())
+        out.append(f'<article id="{sweep_anchor(sw)}"><h3>{esc(sw["sweep"])}{where}</h3>'
+                   f'<p class="dim">for {scenes}; swept: {esc(sw.get("swept", ""))}; {size}, '
+                   f'{fmt_seconds(sw.get("seconds"))}</p><p>{esc(sw["summary"])}</p>{table}'
+                   f'<div class="sweep-charts">{figs}</div></article>')
+    out.append("</section>")
+    return "".join(out)
 
 
 def summary_table(results):
@@ -759,6 +827,7 @@ tr.sum td { background: #f4f4f4; }
 tr.sum td:nth-child(2) { font-style: italic; }
 .scroll { overflow-x: auto; }
 figure { margin: 8px 0; } figure.chart img { max-width: 100%; background: #fff; }
+.sweep-charts { display: flex; flex-wrap: wrap; gap: 8px; } .sweep-charts figure { flex: 0 1 calc(50% - 8px); margin: 0; }
 .figs { display: flex; gap: 12px; flex-wrap: wrap; } .figs img { width: 320px; max-width: 100%; display: block; }
 figcaption { font-size: 12px; color: #555; }
 .viewer { background: #fff; padding: 10px; box-shadow: 0 1px 3px #0002; }
@@ -902,7 +971,8 @@ def page(results, charts, folder):
     if len(scenes) > 1:
         body.append(f"<p>{toc}</p>")
     for s in scenes:
-        body.append(scene_section(s, charts, budget, folder))
+        body.append(scene_section(results, s, charts, budget, folder))
+    body.append(sweeps_section(results, folder))
     body.append('<footer><div id="selfcheck">page check: not run (scripts off?)</div>'
                 "<div>Written by compare/study_report.py from results.json; every number here is in it. "
                 "Errors are against the average of the reference's halves, with its noise floor removed.</div>"

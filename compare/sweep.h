@@ -78,6 +78,10 @@ struct sweep_command_options {
 };
 void sweep_command(const sweep_command_options& options);
 
+/// The charts of one result as FOLDER/NAME.svg and FOLDER/NAME.png (compare/plot_sweep.py, run
+/// by /usr/bin/python3 with matplotlib). Throws iblab::error when the script fails.
+void write_sweep_charts(const sweep_result& result, const std::string& folder);
+
 // The shared pieces of the sweeps (compare/sweep.cpp).
 
 /// The first swept value at which y exceeds `threshold` (linear between the grid points).

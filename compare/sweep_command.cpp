@@ -17,10 +17,8 @@ namespace iblab {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// The charts of one result as DIR/NAME.svg and DIR/NAME.png.
-void write_charts(const sweep_result& r, const fs::path& dir) {
+void write_sweep_charts(const sweep_result& r, const std::string& folder) {
+    const fs::path dir(folder);
     const std::string script = std::string(IBLAB_SOURCE_DIR) + "/compare/plot_sweep.py";
     if (!fs::exists(script)) throw error(script, "the plot script is missing from the source tree");
     nlohmann::json j = to_json(r);
@@ -34,6 +32,8 @@ void write_charts(const sweep_result& r, const fs::path& dir) {
             if (!fs::exists(dir / (c.name + ext))) throw error(script, "wrote no " + c.name + ext);
 }
 
+namespace {
+
 // results.json, summary.txt and the charts of one sweep into `dir` (a folder under the temporary one).
 sweep_result write_sweep(const sweep_options& options, const fs::path& dir) {
     sweep_result r = run_sweep(options);
@@ -43,7 +43,7 @@ sweep_result write_sweep(const sweep_options& options, const fs::path& dir) {
     fs::create_directories(dir);
     write_text((dir / "results.json").string(), to_json(r).dump(1) + "\n");
     write_text((dir / "summary.txt").string(), r.summary + "\n");
-    write_charts(r, dir);
+    write_sweep_charts(r, dir.string());
     return r;
 }
 

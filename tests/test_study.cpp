@@ -38,6 +38,7 @@ study_options small_options(const testing::temp_dir& dir) {
     o.reference.direct_spp = 8;
     o.reference.cache_dir = dir.file("cache");
     o.frame_repeats = 1;
+    o.sweeps = study_sweep_size::none;  // the sweeps of a study: tests/test_study_sweeps.cpp
     return o;
 }
 

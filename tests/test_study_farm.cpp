@@ -55,6 +55,7 @@ struct farm_fixture {
         o.reference.direct_spp = 4;
         o.reference.cache_dir = dir.file("cache");
         o.frame_repeats = 1;
+        o.sweeps = study_sweep_size::none;
         return o;
     }
 };

@@ -74,6 +74,17 @@ nlohmann::json write_fixture(const temp_dir& dir) {
             write_png(p.string(), img, "test image");
         }
     }
+    // the sweeps' charts, a gradient each
+    std::vector<std::string> charts;
+    collect_images(results["sweeps"], charts);
+    for (size_t k = 0; k < charts.size(); ++k) {
+        image img(80, 50, 3);
+        for (int y = 0; y < 50; ++y)
+            for (int x = 0; x < 80; ++x) img.at(x, y, k % 3) = float(x + y) / 130.0f;
+        fs::path p = dir.path / charts[k];
+        fs::create_directories(p.parent_path());
+        write_png(p.string(), img, "test chart");
+    }
     write_text_file(dir.file("results.json"), results.dump(1));
     return results;
 }
@@ -176,8 +187,9 @@ TEST(StudyReport, WritesTheChartsAndOneSelfContainedPage) {
         EXPECT_EQ(tag.compare(src + 6, 11, "data:image/"), 0) << tag.substr(0, 120);
         ++images;
     }
-    // per scene: the charts, the reference (and direct), every variant's image and error map
-    EXPECT_GE(images, size_t(4 + 2 + 5 * 2 + 3 + 1 + 2 * 2));
+    // per scene: the charts, the reference (and direct), every variant's image and error map;
+    // the sweeps' charts
+    EXPECT_GE(images, size_t(4 + 2 + 5 * 2 + 3 + 1 + 2 * 2 + 2 * 2));
     for (std::string external : {"http://", "https://", "<link", "@import", "src=\"//"})
         EXPECT_EQ(page.find(external), std::string::npos) << external;
     // what a reader comes for, in the order the page promises: the recommendation first
@@ -192,6 +204,14 @@ TEST(StudyReport, WritesTheChartsAndOneSelfContainedPage) {
     EXPECT_NE(page.find("AMD EPYC 7B13"), std::string::npos);
     EXPECT_NE(page.find("<h2>Summary</h2>"), std::string::npos);  // two scenes: a summary table
     EXPECT_NE(page.find("-5.00e-04"), std::string::npos);         // the negative rest, as it is
+    // the sweeps: after the scenes, each scene pointing at those its materials call for
+    size_t sweeps = page.find("<h2>Stability sweeps");
+    ASSERT_NE(sweeps, std::string::npos);
+    EXPECT_GT(sweeps, page.find("id=\"scene-glass\""));
+    EXPECT_NE(page.find("<a href=\"#sweep-fresnel\">fresnel</a>"), std::string::npos);
+    EXPECT_NE(page.find("id=\"sweep-sh-ringing-sunrise\""), std::string::npos);
+    const std::string summary = results["sweeps"][0]["summary"];
+    EXPECT_NE(page.find(summary.substr(0, 60)), std::string::npos);
 }
 
 TEST(StudyReport, LoadsInHeadlessChromiumWithEveryImageAndNoScriptError) {
@@ -279,6 +299,12 @@ TEST(StudyReport, RejectsBadResultsWithOneLine) {
     std::string nan_text = good.dump(1);
     nan_text.replace(nan_text.find("0.0012"), 6, "NaN");
     expect_rejected(good, "not a finite number", nan_text);
+    r = good;
+    r["sweeps"][0]["for"][0]["scene"] = "elsewhere";
+    expect_rejected(r, "no scene of the study");
+    r = good;
+    r["sweeps"][1]["non_finite"] = 2;
+    expect_rejected(r, "non-finite values");
 }
 
 }  // namespace
