@@ -71,6 +71,8 @@ void add_render(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     add_enum_option(render, "--integrator", o.render.integrator,
                     "Full global illumination, or direct light only (no interreflection)");
+    add_enum_option(render, "--light-sampling", o.render.light,
+                    "Environment light: MIS of light and BSDF samples, the BSDF's or the light's alone");
     render->add_option("--max-depth", o.render.max_depth, "Most scattering events per path")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();

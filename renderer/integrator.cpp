@@ -11,8 +11,9 @@ namespace iblab {
 namespace {
 
 // Light from the punctual lights and one environment sample, weighted by MIS against BSDF
-// sampling (power heuristic); the caller multiplies by the path throughput.
-vec3 direct_light(const render_context& ctx, const surface& s, vec3 wo,
+// sampling (power heuristic) or, with light_sampling::env, alone; the caller multiplies by the
+// path throughput.
+vec3 direct_light(const render_context& ctx, light_sampling strategy, const surface& s, vec3 wo,
                   const std::optional<env_sampler::sample_result>& ls, uint32_t& rays) {
     vec3 result;
     for (const punctual_light& light : ctx.s.lights) {
@@ -37,19 +38,27 @@ vec3 direct_light(const render_context& ctx, const surface& s, vec3 wo,
         vec3 f = bsdf_eval(s, wo, ls->wi);
         if (!is_black(f)) {
             ++rays;
+            float weight =
+                strategy == light_sampling::mis ? power_heuristic(ls->pdf, bsdf_pdf(s, wo, ls->wi)) : 1;
             if (!ctx.accel.occluded(spawn_ray(s.p, s.ng, ls->wi)))
-                result += f * ls->radiance * (power_heuristic(ls->pdf, bsdf_pdf(s, wo, ls->wi)) / ls->pdf);
+                result += f * ls->radiance * (weight / ls->pdf);
         }
     }
     return result;
 }
 
-// Environment light arriving along a BSDF-sampled direction, MIS-weighted against light sampling.
-vec3 env_hit(const render_context& ctx, const env_sampler::located& dir, bool after_delta,
-             float bsdf_pdf_value) {
+// Environment light arriving along a BSDF-sampled direction, MIS-weighted against light
+// sampling; whole with light_sampling::bsdf, none with env (the light sample counts it).
+vec3 env_hit(const render_context& ctx, light_sampling strategy, const env_sampler::located& dir,
+             bool after_delta, float bsdf_pdf_value) {
     auto [radiance, light_pdf] = ctx.env.lookup(dir);
     if (after_delta) return radiance;
-    return radiance * power_heuristic(bsdf_pdf_value, light_pdf);
+    switch (strategy) {
+        case light_sampling::mis: return radiance * power_heuristic(bsdf_pdf_value, light_pdf);
+        case light_sampling::bsdf: return radiance;
+        case light_sampling::env: return vec3(0);
+    }
+    return vec3(0);
 }
 
 // First-hit layers: AO, E(n) and the integral of V L cos, each from one cosine-weighted and
@@ -185,7 +194,7 @@ void sample_env_light(const render_context& ctx, const trace_options& options, p
                       const std::optional<hit>& h) {
     if (!h) return;
     const material& mat = ctx.s.materials[size_t(ctx.s.meshes[size_t(h->mesh)].material)];
-    bool gathers = !is_delta(mat) && p.bounce < options.max_depth;
+    bool gathers = !is_delta(mat) && p.bounce < options.max_depth && options.light != light_sampling::bsdf;
     p.light = gathers ? ctx.env.sample(p.u_light) : std::nullopt;
 }
 
@@ -195,7 +204,7 @@ bool after_trace(const render_context& ctx, const trace_options& options, path& 
                  const std::optional<hit>& h, sampler& beauty, sampler& aov) {
     sample_result& result = p.result;
     if (!h) {
-        result.radiance += p.throughput * env_hit(ctx, p.beyond, p.after_delta, p.last_pdf);
+        result.radiance += p.throughput * env_hit(ctx, options.light, p.beyond, p.after_delta, p.last_pdf);
         return false;
     }
     vec3 wo = -p.r.direction;
@@ -225,7 +234,8 @@ bool after_trace(const render_context& ctx, const trace_options& options, path& 
     }
 
     bool delta = is_delta(mat);
-    if (!delta) result.radiance += p.throughput * direct_light(ctx, s, wo, p.light, result.rays);
+    if (!delta)
+        result.radiance += p.throughput * direct_light(ctx, options.light, s, wo, p.light, result.rays);
     vec2 u_bsdf = beauty.draw2d(sample_dimension::bsdf(p.bounce));
     vec2 u_lobe_roulette = beauty.draw2d(sample_dimension::lobe_and_roulette(p.bounce));
     std::optional<bsdf_sample> bs = bsdf_sample_direction(s, wo, u_bsdf, u_lobe_roulette.x);
@@ -235,9 +245,11 @@ bool after_trace(const render_context& ctx, const trace_options& options, path& 
 
     if (!delta && options.integrator == integrator_type::direct) {
         // The last segment: light straight from the environment, or nothing.
+        if (options.light == light_sampling::env) return false;  // the light sample has counted it
         ++result.rays;
         if (!ctx.accel.occluded(spawn_ray(s.p, s.ng, bs->wi)))
-            result.radiance += p.throughput * env_hit(ctx, ctx.env.locate(bs->wi), false, bs->pdf);
+            result.radiance +=
+                p.throughput * env_hit(ctx, options.light, ctx.env.locate(bs->wi), false, bs->pdf);
         return false;
     }
     p.after_delta = bs->delta;

@@ -21,9 +21,19 @@ inline constexpr std::array integrator_type_names = {"path", "direct"};
 template <>
 inline constexpr auto& enum_names<integrator_type> = integrator_type_names;
 
+/// How light from the environment reaches a diffuse or glossy point: `mis`, an environment
+/// sample and the BSDF's own direction combined by the power heuristic; `bsdf`, the BSDF's
+/// direction alone (no environment importance sampling); `env`, the environment sample alone.
+/// All three are unbiased; punctual lights are always sampled, and the first-hit layers keep MIS.
+enum class light_sampling { mis, bsdf, env };
+inline constexpr std::array light_sampling_names = {"mis", "bsdf", "env"};
+template <>
+inline constexpr auto& enum_names<light_sampling> = light_sampling_names;
+
 struct trace_options {
     integrator_type integrator = integrator_type::path;
     int max_depth = 64;  // scattering events per path
+    light_sampling light = light_sampling::mis;
     float ao_distance = INFINITY;
     bool ao = false, irradiance = false, visible_irradiance = false;  // first-hit estimates wanted
 };

@@ -129,6 +129,7 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
     trace_options trace;
     trace.integrator = options.integrator;
     trace.max_depth = options.max_depth;
+    trace.light = options.light;
     trace.ao_distance = options.ao_distance;
     trace.ao = wants(aov_kind::ao);
     trace.irradiance = wants(aov_kind::irradiance);

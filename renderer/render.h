@@ -43,6 +43,8 @@ std::vector<aov_kind> parse_aovs(const std::string& list);
 
 struct render_options {
     integrator_type integrator = integrator_type::path;
+    // the beauty's strategy for environment light
+    light_sampling light = light_sampling::mis;
     int spp = 64;            // samples per pixel (the most, with a time budget)
     double time_budget = 0;  // seconds; 0: none. Only whole passes are rendered.
     int threads = 0;         // 0: every core

@@ -110,6 +110,7 @@ nlohmann::json render_info(const scene& s, const render_command_options& options
         {"triangles", triangles},
         {"options",
          {{"integrator", to_string(r.integrator)},
+          {"light_sampling", to_string(r.light)},
           {"spp",
            r.spp == std::numeric_limits<int>::max() ? nlohmann::json("unbounded") : nlohmann::json(r.spp)},
           {"time_budget_s", r.time_budget},
@@ -152,15 +153,19 @@ nlohmann::json render_identity(const scene& s, const render_command_options& opt
     nlohmann::json aovs = nlohmann::json::array();
     for (aov_kind k : r.aovs) aovs.push_back(to_string(k));
     std::error_code ec;
-    return {{"scene", fs::weakly_canonical(fs::absolute(options.scene.path), ec).string()},
-            {"fingerprint", scene_fingerprint(s)},
-            {"film", {s.film.width, s.film.height}},
-            {"seed", r.seed},
-            {"spp", r.spp},
-            {"integrator", to_string(r.integrator)},
-            {"max_depth", r.max_depth},
-            {"ao_distance", std::isfinite(r.ao_distance) ? nlohmann::json(r.ao_distance) : "infinite"},
-            {"aovs", aovs}};
+    nlohmann::json identity = {
+        {"scene", fs::weakly_canonical(fs::absolute(options.scene.path), ec).string()},
+        {"fingerprint", scene_fingerprint(s)},
+        {"film", {s.film.width, s.film.height}},
+        {"seed", r.seed},
+        {"spp", r.spp},
+        {"integrator", to_string(r.integrator)},
+        {"max_depth", r.max_depth},
+        {"ao_distance", std::isfinite(r.ao_distance) ? nlohmann::json(r.ao_distance) : "infinite"},
+        {"aovs", aovs}};
+    // only when not the default, so that the identities of earlier renders still match
+    if (r.light != light_sampling::mis) identity["light_sampling"] = to_string(r.light);
+    return identity;
 }
 
 std::string identity_difference(const nlohmann::json& a, const nlohmann::json& b) {
