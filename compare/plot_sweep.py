@@ -30,7 +30,11 @@ def draw(chart, out_dir):
     if chart["log_x"]:
         ax.set_xscale("log")
     if chart["log_y"]:
-        ax.set_yscale("symlog", linthresh=1e-4)
+        # a plain log axis for positive curves; symlog where a curve has signs (or zeros)
+        if all(y > 0 for s in chart["series"] for y in s["y"]):
+            ax.set_yscale("log")
+        else:
+            ax.set_yscale("symlog", linthresh=1e-4)
     ax.grid(True, alpha=0.3)
     ax.set_title(chart["title"])
     ax.set_xlabel(chart["xlabel"])

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numbers>
 
 #include "renderer/error.h"
@@ -21,6 +22,8 @@ sweep_result run_sweep(const sweep_options& options) {
         case sweep_kind::ao_separation: r = run_ao_separation_sweep(options); break;
         case sweep_kind::refraction: r = run_refraction_sweep(options); break;
         case sweep_kind::parallax: r = run_parallax_sweep(options); break;
+        case sweep_kind::tessellation: r = run_tessellation_sweep(options); break;
+        case sweep_kind::sampling: r = run_sampling_sweep(options); break;
     }
     r.kind = options.kind;
     r.quick = options.quick;
@@ -63,6 +66,40 @@ std::vector<double> log_grid(double a, double b, int n) {
 vec3 direction_from_degrees(double elevation_deg, double azimuth_deg) {
     const double el = elevation_deg * std::numbers::pi / 180, az = azimuth_deg * std::numbers::pi / 180;
     return {float(std::cos(el) * std::cos(az)), float(std::sin(el)), float(std::cos(el) * std::sin(az))};
+}
+
+mesh icosphere(int level) {
+    const float g = (1 + std::sqrt(5.0f)) / 2;  // the golden ratio: the icosahedron's corners
+    mesh m;
+    m.name = fmt::format("icosphere {}", level);
+    for (vec3 p :
+         {vec3{-1, g, 0}, vec3{1, g, 0}, vec3{-1, -g, 0}, vec3{1, -g, 0}, vec3{0, -1, g}, vec3{0, 1, g},
+          vec3{0, -1, -g}, vec3{0, 1, -g}, vec3{g, 0, -1}, vec3{g, 0, 1}, vec3{-g, 0, -1}, vec3{-g, 0, 1}})
+        m.positions.push_back(normalize(p));
+    m.triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                   {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                   {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+    for (int l = 0; l < level; ++l) {
+        std::map<std::pair<uint32_t, uint32_t>, uint32_t> midpoint;
+        auto middle = [&](uint32_t a, uint32_t b) {
+            auto key = std::minmax(a, b);
+            auto [it, added] = midpoint.try_emplace({key.first, key.second}, uint32_t(m.positions.size()));
+            if (added) m.positions.push_back(normalize(m.positions[a] + m.positions[b]));
+            return it->second;
+        };
+        std::vector<std::array<uint32_t, 3>> finer;
+        for (auto [a, b, c] : m.triangles) {
+            uint32_t ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
+            finer.insert(finer.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}});
+        }
+        m.triangles = std::move(finer);
+    }
+    for (auto& t : m.triangles) {  // outward: the face normal along the face's centre
+        vec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
+        if (dot(cross(b - a, c - a), a + b + c) < 0) std::swap(t[1], t[2]);
+    }
+    m.normals = m.positions;
+    return m;
 }
 
 double mean_radiance(const envmap& map) {

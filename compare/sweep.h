@@ -12,12 +12,13 @@
 
 #include "renderer/enum_names.h"
 #include "renderer/envmap.h"
+#include "renderer/scene.h"
 
 namespace iblab {
 
-enum class sweep_kind { fresnel, sh_ringing, ao_separation, refraction, parallax };
-inline constexpr std::array sweep_kind_names = {"fresnel", "sh-ringing", "ao-separation", "refraction",
-                                                "parallax"};
+enum class sweep_kind { fresnel, sh_ringing, ao_separation, refraction, parallax, tessellation, sampling };
+inline constexpr std::array sweep_kind_names = {"fresnel",  "sh-ringing",   "ao-separation", "refraction",
+                                                "parallax", "tessellation", "sampling"};
 template <>
 inline constexpr auto& enum_names<sweep_kind> = sweep_kind_names;
 
@@ -106,6 +107,8 @@ sweep_result run_sh_ringing_sweep(const sweep_options& options);
 sweep_result run_ao_separation_sweep(const sweep_options& options);
 sweep_result run_refraction_sweep(const sweep_options& options);
 sweep_result run_parallax_sweep(const sweep_options& options);
+sweep_result run_tessellation_sweep(const sweep_options& options);
+sweep_result run_sampling_sweep(const sweep_options& options);
 
 /// The bundled map the lit sweeps use without --env.
 std::string default_sweep_env();
@@ -151,6 +154,10 @@ struct sweep_env {
     painted_sun sun;
 };
 sweep_env load_sweep_env(const sweep_options& options);
+
+/// The icosahedron's faces split `level` times (20 x 4^level triangles), every vertex on the
+/// unit sphere, its normal the position; triangles counter-clockwise seen from outside.
+mesh icosphere(int level);
 
 /// The direction at an elevation above the horizon and an azimuth from +X towards +Z (degrees).
 vec3 direction_from_degrees(double elevation_deg, double azimuth_deg);
