@@ -29,13 +29,19 @@ constexpr double rel_threshold = 0.02;
 enum class shaded_quantity { reflection, refraction, fresnel, ao };
 inline constexpr std::array shaded_quantity_names = {"reflection", "refraction", "Fresnel", "AO"};
 
+// The mesh's axis-aligned bounds.
+std::array<vec3, 2> mesh_bounds(const mesh& m) {
+    vec3 lo(INFINITY), hi(-INFINITY);
+    for (vec3 p : m.positions)
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    return {lo, hi};
+}
+
 // Vertex clustering (Rossignac and Borrel 1993): the vertices snapped to a grid of `cells`
 // along the largest extent, each cell's vertices merged at their mean; triangles left with
 // fewer than three corners, or with no area, are dropped, and so are repeats.
 mesh cluster_vertices(const mesh& m, int cells) {
-    vec3 lo(INFINITY), hi(-INFINITY);
-    for (vec3 p : m.positions)
-        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    const auto [lo, hi] = mesh_bounds(m);
     const float size = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) / float(cells);
     std::map<std::array<int, 3>, uint32_t> cell_of;
     std::vector<vec3> sum;
@@ -73,9 +79,7 @@ mesh load_bunny() {
     gltf_content g = load_gltf(path);
     IBLAB_CHECK(!g.meshes.empty());
     mesh m = g.meshes[0];
-    vec3 lo(INFINITY), hi(-INFINITY);
-    for (vec3 p : m.positions)
-        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    const auto [lo, hi] = mesh_bounds(m);
     vec3 centre = (lo + hi) * 0.5f;
     float radius = 0;
     for (vec3 p : m.positions) radius = std::max(radius, length(p - centre));

@@ -36,10 +36,7 @@ TEST(sweep, exact_fresnel_vanishes_without_an_interface) {
 }
 
 TEST(sweep, fresnel_shape_and_finite) {
-    sweep_options o;
-    o.kind = sweep_kind::fresnel;
-    o.quick = true;
-    sweep_result r = run_sweep(o);
+    sweep_result r = run_quick(sweep_kind::fresnel);
     EXPECT_EQ(r.non_finite, 0);
     // p = 10 is worse than p = 5 at grazing angles for n = 1.5, outside-in
     const sweep_chart& abs = chart_named(r, "outside_abs_error_n1.5");

@@ -7,6 +7,14 @@
 
 namespace iblab {
 
+/// A sweep at --quick size.
+inline sweep_result run_quick(sweep_kind kind) {
+    sweep_options o;
+    o.kind = kind;
+    o.quick = true;
+    return run_sweep(o);
+}
+
 inline const sweep_chart& chart_named(const sweep_result& r, const std::string& name) {
     for (const sweep_chart& c : r.charts)
         if (c.name == name) return c;

@@ -13,15 +13,8 @@
 namespace iblab {
 namespace {
 
-sweep_result quick(sweep_kind kind) {
-    sweep_options o;
-    o.kind = kind;
-    o.quick = true;
-    return run_sweep(o);
-}
-
 TEST(sweep, sh_goes_negative_past_its_stated_sun_and_non_negative_removes_it) {
-    sweep_result r = quick(sweep_kind::sh_ringing);
+    sweep_result r = run_quick(sweep_kind::sh_ringing);
     EXPECT_EQ(r.non_finite, 0);
     ASSERT_TRUE(r.details["negative_onset_none"].is_number());
     const double onset = r.details["negative_onset_none"];
@@ -44,7 +37,7 @@ TEST(sweep, sh_goes_negative_past_its_stated_sun_and_non_negative_removes_it) {
 }
 
 TEST(sweep, ao_times_e_is_exact_under_a_uniform_sky_and_errs_as_the_occluder_grows) {
-    sweep_result r = quick(sweep_kind::ao_separation);
+    sweep_result r = run_quick(sweep_kind::ao_separation);
     EXPECT_EQ(r.non_finite, 0);
     const sweep_chart& err = chart_named(r, "error_vs_size");
     for (const char* shape : {"wall", "canopy"}) {
@@ -74,7 +67,7 @@ TEST(sweep, refraction_single_interface_against_two) {
         EXPECT_GT(dot(e.direction, d), 1 - 1e-6) << deg;
         EXPECT_LT(e.offset, 1e-6) << deg;
     }
-    sweep_result r = quick(sweep_kind::refraction);
+    sweep_result r = run_quick(sweep_kind::refraction);
     EXPECT_EQ(r.non_finite, 0);
     const sweep_chart &slab = chart_named(r, "slab_error"), &sphere = chart_named(r, "sphere_error");
     // single-interface refraction matches the thin slab's exit direction at n = 1 and at normal incidence
@@ -95,7 +88,7 @@ TEST(sweep, refraction_single_interface_against_two) {
 }
 
 TEST(sweep, parallax_exact_at_the_centre_of_an_environment_at_infinity) {
-    sweep_result r = quick(sweep_kind::parallax);
+    sweep_result r = run_quick(sweep_kind::parallax);
     EXPECT_EQ(r.non_finite, 0);
     const sweep_chart& angle = chart_named(r, "angle_error");
     const sweep_series &far = series_named(angle, "max, room at infinity (half-size 1e6)"),

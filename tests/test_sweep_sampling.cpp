@@ -15,10 +15,7 @@ namespace {
 TEST(sweep, sampling_variance_grows_without_env_sampling_and_mis_stays_bounded) {
     EXPECT_EQ(render_options().light, light_sampling::mis);  // the default stays MIS
     EXPECT_EQ(parse_enum<light_sampling>("bsdf", "--light-sampling"), light_sampling::bsdf);
-    sweep_options o;
-    o.kind = sweep_kind::sampling;
-    o.quick = true;
-    sweep_result r = run_sweep(o);
+    sweep_result r = run_quick(sweep_kind::sampling);
     EXPECT_EQ(r.non_finite, 0);
     const sweep_chart& v = chart_named(r, "variance_per_sample");
     const sweep_series &mis = series_named(v, "mis"), &bsdf = series_named(v, "bsdf"),

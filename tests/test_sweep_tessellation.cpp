@@ -26,10 +26,7 @@ TEST(sweep, icosphere_is_closed_outward_and_on_the_unit_sphere) {
 }
 
 TEST(sweep, per_vertex_error_falls_as_the_mesh_gets_finer) {
-    sweep_options o;
-    o.kind = sweep_kind::tessellation;
-    o.quick = true;
-    sweep_result r = run_sweep(o);
+    sweep_result r = run_quick(sweep_kind::tessellation);
     EXPECT_EQ(r.non_finite, 0);
     const sweep_chart& c = chart_named(r, "error_vs_triangles");
     for (const char* q : {"reflection", "refraction", "Fresnel", "AO"}) {
