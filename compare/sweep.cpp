@@ -27,7 +27,7 @@ sweep_result run_sweep(const sweep_options& options) {
     }
     r.kind = options.kind;
     r.quick = options.quick;
-    r.non_finite = count_non_finite(r);
+    r.non_finite = count_non_finite(r) + int(r.dropped_samples);
     r.seconds = seconds_since(start);
     return r;
 }
@@ -203,9 +203,11 @@ nlohmann::json to_json(const sweep_result& r) {
                              {"metric", c.metric},
                              {"threshold", c.threshold},
                              {"first_exceeds_at", crossing_json(c.at)}});
-    return {{"sweep", to_string(r.kind)}, {"quick", r.quick},       {"swept", r.swept},
-            {"charts", charts},           {"crossings", crossings}, {"details", r.details},
-            {"non_finite", r.non_finite}, {"summary", r.summary},   {"seconds", r.seconds},
+    return {{"sweep", to_string(r.kind)}, {"quick", r.quick},
+            {"swept", r.swept},           {"charts", charts},
+            {"crossings", crossings},     {"details", r.details},
+            {"non_finite", r.non_finite}, {"dropped_samples", r.dropped_samples},
+            {"summary", r.summary},       {"seconds", r.seconds},
             {"version", IBLAB_VERSION}};
 }
 

@@ -58,8 +58,9 @@ struct sweep_result {
     std::vector<sweep_chart> charts;
     std::vector<sweep_crossing> crossings;
     nlohmann::json details = nlohmann::json::object();  // the sweep's own numbers (parameters, fits)
-    int non_finite = 0;                                 // over every number above: must be 0
-    std::string summary;                                // the paragraph of summary.txt
+    uint64_t dropped_samples = 0;                       // non-finite samples a renderer dropped
+    int non_finite = 0;   // over every number above, and the dropped samples: must be 0
+    std::string summary;  // the paragraph of summary.txt
     double seconds = 0;
 };
 
