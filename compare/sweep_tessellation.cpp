@@ -89,8 +89,9 @@ mesh load_bunny() {
     return m;
 }
 
-// One mesh of the sweep with its smooth normals: the same normals per pixel and per vertex
-// (area-weighted face normals where the mesh has none of its own).
+// One mesh of the sweep with its smooth normals, the same per pixel and per vertex: the
+// icosphere's exact ones, else area-weighted face normals (for every bunny, the original
+// included, so that its levels differ in their triangles alone).
 struct tessellation_level {
     mesh m;
     int triangles = 0;
@@ -144,7 +145,7 @@ approx_options options_for(shaded_quantity q, bool per_vertex, int ao_rays) {
 struct level_error {
     double rel_error = 0;  // mean over the object's pixels of |vertex - pixel| / mean of pixel
     double ao_noise = 0;   // AO only: the binomial noise of the per-pixel estimate, as rel_error
-    double vertex_ao_min = 1, vertex_ao_max = 0;
+    double vertex_ao_min = 1;
 };
 
 // Per-vertex against per-pixel evaluation of one quantity on one mesh.
@@ -160,9 +161,7 @@ level_error measure(scene& s, const bvh& accel, shaded_quantity q, int ao_rays,
         // the vectors' evaluation does not change the precomputation; the AO source does
         if (!pre || q == shaded_quantity::ao) pre = precompute_approx(s, accel, o);
         if (v == 1 && q == shaded_quantity::ao)
-            for (float a : pre->vertex_ao[0])
-                e.vertex_ao_min = std::min(e.vertex_ao_min, double(a)),
-                e.vertex_ao_max = std::max(e.vertex_ao_max, double(a));
+            for (float a : pre->vertex_ao[0]) e.vertex_ao_min = std::min(e.vertex_ao_min, double(a));
         approx_frame frame = begin_frame(s, accel, o, *pre);
         img[size_t(v)] = image(s.film.width, s.film.height, 3);
         render_frame(frame, img[size_t(v)]);
