@@ -37,12 +37,21 @@ const std::vector<sweep_relevance>& study_sweep_table() {
          false,
          "its glass can be refracted once into the map: how far that is from the two-interface truth by "
          "IOR and thickness"},
+        {sweep_kind::tessellation,
+         {m::lambertian, m::mirror, m::dielectric},
+         true,
+         "its meshes can be shaded per vertex (reflection, refraction, Fresnel, AO): how the error of "
+         "per-vertex evaluation grows as a sphere and the bunny get coarser"},
+        {sweep_kind::sampling,
+         {m::lambertian, m::mirror, m::dielectric, m::glossy},
+         true,
+         "its ground truth is a path render under this map: how the variance with and without environment "
+         "importance sampling and MIS grows as the map's sun shrinks at the same energy"},
     };
     return table;
 }
 
-std::vector<study_sweep> run_study_sweeps(const std::vector<sweep_scene>& scenes, study_sweep_size size,
-                                          const std::function<void(const std::string&)>& progress) {
+std::vector<study_sweep> plan_study_sweeps(const std::vector<sweep_scene>& scenes, study_sweep_size size) {
     std::vector<study_sweep> out;
     if (size == study_sweep_size::none) return out;
     for (const sweep_relevance& row : study_sweep_table()) {
@@ -53,26 +62,15 @@ std::vector<study_sweep> run_study_sweeps(const std::vector<sweep_scene>& scenes
             };
             if (std::none_of(s.materials.begin(), s.materials.end(), in_view)) continue;
             const std::string environment = row.lit ? s.environment : "";
-            auto same = std::find_if(out.begin(), out.end(), [&](const study_sweep& done) {
-                return done.result.kind == row.kind && done.environment == environment;
+            auto same = std::find_if(out.begin(), out.end(), [&](const study_sweep& planned) {
+                return planned.options.kind == row.kind && planned.environment == environment;
             });
             if (same == out.end()) {
-                sweep_options o;
-                o.kind = row.kind;
-                o.quick = size == study_sweep_size::quick;
-                o.env = environment;
-                study_sweep sweep{run_sweep(o), environment, {}};
-                if (sweep.result.non_finite != 0)
-                    throw error(
-                        "sweep " + to_string(row.kind),
-                        fmt::format("{} non-finite values in the results (a bug)", sweep.result.non_finite));
-                if (progress)
-                    progress(
-                        fmt::format("sweep {}{}: {:.1f} s", to_string(row.kind),
-                                    environment.empty()
-                                        ? ""
-                                        : " under " + std::filesystem::path(environment).filename().string(),
-                                    sweep.result.seconds));
+                study_sweep sweep;
+                sweep.options.kind = row.kind;
+                sweep.options.quick = size == study_sweep_size::quick;
+                sweep.options.env = environment;
+                sweep.environment = environment;
                 out.push_back(std::move(sweep));
                 same = out.end() - 1;
             }
@@ -82,11 +80,30 @@ std::vector<study_sweep> run_study_sweeps(const std::vector<sweep_scene>& scenes
     return out;
 }
 
+std::vector<study_sweep> run_study_sweeps(const std::vector<sweep_scene>& scenes, study_sweep_size size,
+                                          const std::function<void(const std::string&)>& progress) {
+    std::vector<study_sweep> sweeps = plan_study_sweeps(scenes, size);
+    for (study_sweep& sweep : sweeps) {
+        sweep.result = run_sweep(sweep.options);
+        const std::string name = to_string(sweep.options.kind);
+        if (sweep.result.non_finite != 0)
+            throw error("sweep " + name,
+                        fmt::format("{} non-finite values in the results (a bug)", sweep.result.non_finite));
+        if (progress) {
+            const std::string under =
+                sweep.environment.empty() ? "" : std::filesystem::path(sweep.environment).filename().string();
+            progress(fmt::format("sweep {}{}{}: {:.1f} s", name, under.empty() ? "" : " under ", under,
+                                 sweep.result.seconds));
+        }
+    }
+    return sweeps;
+}
+
 std::string study_sweep_folder(const std::vector<study_sweep>& sweeps, size_t i) {
     auto name = [&](size_t k) {
         const study_sweep& s = sweeps[k];
-        if (s.environment.empty()) return to_string(s.result.kind);
-        return fmt::format("{}-{}", to_string(s.result.kind),
+        if (s.environment.empty()) return to_string(s.options.kind);
+        return fmt::format("{}-{}", to_string(s.options.kind),
                            std::filesystem::path(s.environment).stem().string());
     };
     size_t same_before = 0;

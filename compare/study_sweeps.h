@@ -34,7 +34,8 @@ const std::vector<sweep_relevance>& study_sweep_table();
 
 /// One sweep of the study and the scenes it is for.
 struct study_sweep {
-    sweep_result result;
+    sweep_options options;
+    sweep_result result;      // empty until it has run
     std::string environment;  // the map it used ("" for the sweeps that use none)
     struct reason {
         std::string scene;
@@ -49,7 +50,10 @@ struct sweep_scene {
     std::vector<material_coverage> materials;
 };
 
-/// The sweeps the scenes call for, run in the table's order; each lit one once per map.
+/// The sweeps the scenes call for, in the table's order, each lit one once per map; not run yet.
+std::vector<study_sweep> plan_study_sweeps(const std::vector<sweep_scene>& scenes, study_sweep_size size);
+
+/// plan_study_sweeps, run.
 /// `progress` gets one line per sweep. Throws iblab::error (a sweep with a non-finite value is one).
 std::vector<study_sweep> run_study_sweeps(const std::vector<sweep_scene>& scenes, study_sweep_size size,
                                           const std::function<void(const std::string&)>& progress);

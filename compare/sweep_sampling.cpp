@@ -17,6 +17,7 @@
 
 #include "compare/sweep.h"
 #include "renderer/bvh.h"
+#include "renderer/error.h"
 #include "renderer/render.h"
 
 namespace iblab {
@@ -139,6 +140,35 @@ double load_average() {
     return in ? one : -1;
 }
 
+// The map with each texel split into k x k texels of its radiance: the same function of direction
+// (a cube map's faces and an angular map's square split alike, their rows being contiguous).
+envmap split_texels(const envmap& map, int k) {
+    envmap out = map;
+    const int rows = map.texel_count() / map.width;
+    out.width = map.width * k;
+    out.height = map.height * k;
+    out.texels.assign(size_t(map.texel_count()) * size_t(k) * size_t(k), vec3(0));
+    for (int y = 0; y < rows * k; ++y)
+        for (int x = 0; x < out.width; ++x)
+            out.texels[size_t(y) * size_t(out.width) + size_t(x)] =
+                map.texels[size_t(y / k) * size_t(map.width) + size_t(x / k)];
+    return out;
+}
+
+// The map, its texels split until the smallest sun of the sweep covers at least `texels` of them
+// (a coarse map has no texel centre within a 1-degree disk).
+envmap map_resolving(const envmap& map, vec3 sun, double radius_deg, int texels) {
+    envmap fine = map;
+    for (int k = 2; paint_sun(fine, sun, radius_deg).texels < texels; k *= 2) {
+        if (size_t(map.texel_count()) * size_t(k) * size_t(k) > max_env_texels)
+            throw error(
+                map.file,
+                fmt::format("too coarse for a sun of {:g} degrees even with its texels split", radius_deg));
+        fine = split_texels(map, k);
+    }
+    return fine;
+}
+
 }  // namespace
 
 sweep_result run_sampling_sweep(const sweep_options& options) {
@@ -147,6 +177,7 @@ sweep_result run_sampling_sweep(const sweep_options& options) {
     const sweep_env env = load_sweep_env(options);
     std::vector<double> radii = log_grid(options.quick ? 1 : 0.5, 32, options.quick ? 5 : 13);
     std::reverse(radii.begin(), radii.end());  // the sun shrinks along the sweep
+    const envmap map = map_resolving(env.map, env.sun_direction, radii.back(), 16);
     const int width = options.quick ? 48 : 128, height = options.quick ? 36 : 96;
     const int spp_half = options.quick ? 64 : 256;
     const double load_before = load_average();
@@ -157,8 +188,7 @@ sweep_result run_sampling_sweep(const sweep_options& options) {
     std::vector<std::vector<sampling_measure>> at(strategies.size());
     nlohmann::json suns = nlohmann::json::array();
     for (size_t i = 0; i < radii.size(); ++i) {
-        painted_sun p = paint_sun(env.map, env.sun_direction, radii[i]);
-        IBLAB_CHECK(p.texels > 0);
+        painted_sun p = paint_sun(map, env.sun_direction, radii[i]);
         const double radiance = sun_irradiance / p.solid_angle;
         s.env = p.without_sun;
         for (size_t t = 0; t < s.env.texels.size(); ++t)
@@ -246,6 +276,7 @@ sweep_result run_sampling_sweep(const sweep_options& options) {
     }
     const double load_after = load_average();
     r.details = {{"env", env.path},
+                 {"map_size", {map.width, map.height}},  // its texels split where the map is too coarse
                  {"sun_direction", {env.sun_direction.x, env.sun_direction.y, env.sun_direction.z}},
                  {"sun_irradiance", sun_irradiance},
                  {"suns", suns},
