@@ -15,7 +15,7 @@ PACKAGES += slurm-wlm munge
 # registry into tools/gltf_validator/node_modules (ignored by git; pinned by its package-lock.json).
 TEST_PACKAGES := nodejs npm
 
-.PHONY: demo test build deps test-deps bench format-check mutants clean test-sanitize fuzz
+.PHONY: demo test build deps test-deps bench bench-deps format-check mutants clean test-sanitize fuzz
 
 # The main job: the study of the default scene (the ground truth in two halves, every approximation
 # that applies, the error taken apart, the cheapest within budget) into out/demo/. The ground truth
@@ -71,11 +71,18 @@ mutants: build test-deps
 format-check: deps
 	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h' 2>/dev/null || find renderer cli tests bench -name '*.cpp' -o -name '*.h')
 
-bench: build
+bench: build bench-deps
 	$(BUILD)/bench_render
 	$(BUILD)/bench_ao_bake
 	$(BUILD)/bench_precompute
 	$(BUILD)/bench_convergence
+	$(BUILD)/bench_cycles
+
+# bench_cycles' Blender (Cycles): for `make bench` only, not make test or demo. Optional: if it
+# cannot be installed, bench_cycles says so and the other benchmarks still run.
+BENCH_PACKAGES := blender
+bench-deps:
+	-@$(MAKE) --no-print-directory deps PACKAGES="$(BENCH_PACKAGES)"
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release

@@ -26,6 +26,17 @@ means is set here from the glTF JSON and the card, so that Cycles renders the co
   clamping, no glossy filter, caustics on, 64 bounces of every kind, no shadow terminator
   offsets, view transform Standard. The output is a float32 linear OpenEXR (R, G, B).
 
+--direct renders iblab's `direct` integrator: no diffuse bounces (a diffuse point gets light
+straight from the environment, by light and BSDF sampling with MIS, and the path ends at the next
+surface), mirror and glass chains followed as before. This matches iblab's `direct` on scenes whose
+glossy surfaces are mirrors: Cycles counts a rough glossy bounce as a glossy one (iblab's direct
+stops there, Cycles does not unless --glossy-bounces 0). --diffuse-bounces, --glossy-bounces and
+--transmission-bounces set each limit (64 by default).
+
+--stats FILE writes a JSON of what the render measured: render_seconds (the wall time of Cycles'
+render call: scene sync, BVH, the world's importance map, every sample; not Blender's start-up,
+the glTF import or writing the file), spp, width, height, seed, threads, bounces, Blender version.
+
 --index FILE also writes Cycles' object index pass (glTF node index + 1, 0 for the background;
 the first sample's object, not a filtered value) as a float EXR, for per-object masks.
 """
@@ -37,6 +48,7 @@ import shutil
 import struct
 import sys
 import tempfile
+import time
 
 import bpy
 from mathutils import Matrix
@@ -72,7 +84,18 @@ def parse_args():
     p.add_argument("--seed", type=int, default=0, help="Cycles seed (0)")
     p.add_argument("--threads", type=int, default=0, help="CPU threads (0: every core)")
     p.add_argument("--index", help="also write the object index pass here (float EXR)")
-    return p.parse_args(argv)
+    p.add_argument("--direct", action="store_true",
+                   help="iblab's direct integrator: no diffuse bounces (same as --diffuse-bounces 0)")
+    for kind in ("diffuse", "glossy", "transmission"):
+        p.add_argument("--%s-bounces" % kind, type=int, default=64, help="most %s bounces (64)" % kind)
+    p.add_argument("--stats", help="also write what the render measured here (JSON)")
+    args = p.parse_args(argv)
+    if args.direct:
+        args.diffuse_bounces = 0
+    for kind in ("diffuse", "glossy", "transmission"):
+        if not 0 <= getattr(args, kind + "_bounces") <= 1024:
+            p.error("--%s-bounces must be in [0, 1024]" % kind)
+    return args
 
 
 def load_card(args):
@@ -297,9 +320,11 @@ def setup_render(args, width, height):
     c.light_sampling_threshold = 0.0
     c.min_light_bounces = 0
     c.min_transparent_bounces = 0
-    for key in ("max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces",
-                "volume_bounces", "transparent_max_bounces"):
+    for key in ("max_bounces", "volume_bounces", "transparent_max_bounces"):
         setattr(c, key, 64)
+    c.diffuse_bounces = args.diffuse_bounces
+    c.glossy_bounces = args.glossy_bounces
+    c.transmission_bounces = args.transmission_bounces
     c.film_exposure = 1.0
     scene.render.film_transparent = False
     scene.render.resolution_x, scene.render.resolution_y = width, height
@@ -402,14 +427,27 @@ def main():
         output = os.path.abspath(args.output)
         scene.render.filepath = output + ".tmp.exr"
         scene.render.use_file_extension = False
-        bpy.ops.render.render(write_still=True)
+        start = time.perf_counter()
+        bpy.ops.render.render()
+        render_seconds = time.perf_counter() - start
+        bpy.data.images["Render Result"].save_render(output + ".tmp.exr", scene=scene)
         os.replace(output + ".tmp.exr", output)
+        if args.stats:
+            stats = {"render_seconds": render_seconds, "spp": args.spp, "width": width, "height": height,
+                     "seed": args.seed, "threads": scene.render.threads, "direct": args.direct,
+                     "bounces": {"diffuse": args.diffuse_bounces, "glossy": args.glossy_bounces,
+                                 "transmission": args.transmission_bounces},
+                     "blender": bpy.app.version_string}
+            with open(args.stats + ".tmp", "w") as f:
+                json.dump(stats, f)
+            os.replace(args.stats + ".tmp", args.stats)
         if args.index:
             written = [f for f in os.listdir(work) if f.startswith("index")]
             if not written:
                 fail("the object index pass was not written")
             shutil.move(os.path.join(work, written[0]), os.path.abspath(args.index))
-        print("wrote %s (%dx%d, %d spp, seed %d)" % (output, width, height, args.spp, args.seed))
+        print("wrote %s (%dx%d, %d spp, seed %d, %.3f s of rendering)"
+              % (output, width, height, args.spp, args.seed, render_seconds))
     finally:
         shutil.rmtree(work, ignore_errors=True)
 

@@ -1,0 +1,316 @@
+// iblab against Blender Cycles (issue 13.5): the same scene, film, spp and machine, both renderers'
+// wall times and their relMSE over object pixels against iblab's own long reference, and the
+// efficiency 1 / (relMSE x seconds), for `path` and for `direct` (Cycles with no diffuse bounces,
+// tools/cycles_reference.py --direct). Goal: iblab at least 2x Cycles' efficiency.
+//
+// Per scene and integrator:
+// - the reference: two iblab renders of REF_SPP / 2 each (seeds 1001, 1002), cached under the build
+//   folder; their mean is the reference, their difference its noise, taken out of every error
+//   (compare/noise_floor.h: the "corrected" relMSE); the object pixels are those its mesh_id
+//   layer does not mark as background;
+// - the check that the two renderers agree: two Cycles renders of CHECK_SPP / 2 each (also cached)
+//   against iblab's halves, over the object pixels and per mesh (bench/efficiency.h: their squared
+//   difference with both references' noise taken out, against 3 standard errors);
+// - REPS repetitions of iblab and Cycles at 64 and 256 spp, interleaved (the order swaps every
+//   repetition) so that a noisy machine treats both alike; each figure is a median, each ratio
+//   the median of the per-repetition ratios.
+// Seconds: iblab's BVH build and render call (environment sampler, every sample); Cycles' render
+// call (scene sync, BVH, the world's importance map, every sample). Neither counts loading the
+// scene or writing the image. Both use every core. The last line of each scene takes the fixed
+// setup out: the seconds per sample from the 256 and 64 spp times, what a long render pays.
+//
+// Without Blender (BLENDER=PATH, or `blender` on PATH) it says so in one line and exits 0.
+// Environment: BENCH_CYCLES_SIZE=WxH (160x120), BENCH_CYCLES_REF_SPP (4096),
+// BENCH_CYCLES_CHECK_SPP (1024), BENCH_CYCLES_REPS (3), BENCH_CYCLES_SCENES (comma-separated
+// cards; default: scenes/diffuse_sunlit.json, glass_sphere.json, mirror_suzanne.json).
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "bench/bench_common.h"
+#include "bench/efficiency.h"
+#include "compare/noise_floor.h"
+#include "renderer/error.h"
+#include "renderer/render.h"
+
+namespace {
+
+using namespace iblab;
+namespace fs = std::filesystem;
+
+struct settings {
+    int width = 160, height = 120, ref_spp = 4096, check_spp = 1024, reps = 3;
+    std::string blender;
+    std::vector<std::string> cards;
+    fs::path cache = fs::path(IBLAB_BUILD_DIR) / "cycles_bench";
+};
+
+constexpr std::array timed_spps = {64, 256};
+
+std::string shell_quoted(const std::string& s) {
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+// BLENDER, or the first executable `blender` on PATH; empty if neither.
+std::string find_blender() {
+    if (const char* b = getenv("BLENDER")) return access(b, X_OK) == 0 ? b : "";
+    std::stringstream path(getenv("PATH") ? getenv("PATH") : "");
+    for (std::string dir; std::getline(path, dir, ':');) {
+        std::string candidate = dir + "/blender";
+        if (!dir.empty() && access(candidate.c_str(), X_OK) == 0) return candidate;
+    }
+    return "";
+}
+
+// The first line of `blender --version`.
+std::string blender_version(const std::string& blender) {
+    std::string line;
+    if (FILE* out = popen((shell_quoted(blender) + " --version 2>/dev/null").c_str(), "r")) {
+        char buffer[256];
+        if (fgets(buffer, sizeof buffer, out)) line = buffer;
+        pclose(out);
+    }
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    return line.empty() ? "Blender (version unknown)" : line;
+}
+
+std::string load_average() {
+    std::ifstream in("/proc/loadavg");
+    std::string one, five, fifteen;
+    in >> one >> five >> fifteen;
+    return one + " " + five + " " + fifteen;
+}
+
+struct timed_render {
+    image beauty;
+    double seconds = 0;
+};
+
+timed_render render_iblab(const scene& s, integrator_type integrator, int spp, uint64_t seed,
+                          image* mesh_ids = nullptr) {
+    auto start = stopwatch_clock::now();
+    bvh accel(s);
+    double bvh_seconds = seconds_since(start);
+    render_options o;
+    o.integrator = integrator;
+    o.spp = spp;
+    o.seed = seed;
+    o.quiet = true;
+    if (mesh_ids) o.aovs = {aov_kind::mesh_id};
+    render_result r = render(s, accel, o);
+    if (mesh_ids) *mesh_ids = r.layers[0].second;
+    return {std::move(r.beauty), bvh_seconds + r.seconds};
+}
+
+timed_render render_cycles(const settings& set, const std::string& card, integrator_type integrator, int spp,
+                           uint64_t seed, const fs::path& output) {
+    fs::path log = output.string() + ".log", stats = output.string() + ".stats.json";
+    std::string command = fmt::format(
+        "{} -b --factory-startup --python-exit-code 1 -P {} -- {} --width {} --height {} --spp {} --seed "
+        "{}{} "
+        "-o {} --stats {} > {} 2>&1",
+        shell_quoted(set.blender), shell_quoted(std::string(IBLAB_SOURCE_DIR) + "/tools/cycles_reference.py"),
+        shell_quoted(card), set.width, set.height, spp, seed,
+        integrator == integrator_type::direct ? " --direct" : "", shell_quoted(output.string()),
+        shell_quoted(stats.string()), shell_quoted(log.string()));
+    if (std::system(command.c_str()) != 0)
+        throw error(
+            card, fmt::format("Blender failed rendering {} (its output: {})", output.string(), log.string()));
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(stats));
+    std::optional<image> beauty = read_layer(output.string(), "");
+    if (!beauty || beauty->channels != 3) throw error(output.string(), "no RGB image in Cycles' output");
+    return {std::move(*beauty), j.at("render_seconds").get<double>()};
+}
+
+struct halves {
+    image a, b;
+};
+
+// The two halves of a long render, cached under the build folder (delete it after a renderer change).
+template <class render_fn>
+halves cached_halves(const settings& set, const std::string& what, int spp, render_fn render_half) {
+    fs::create_directories(set.cache);
+    halves h;
+    for (uint64_t seed : {1001, 1002}) {
+        fs::path file =
+            set.cache / fmt::format("{}_{}x{}_{}spp_seed{}.exr", what, set.width, set.height, spp, seed);
+        if (!fs::exists(file)) {
+            fmt::print("  rendering {} at {} spp, seed {} (cached as {})\n", what, spp, seed, file.string());
+            std::fflush(stdout);
+            std::string tmp = file.string() + ".tmp.exr";
+            render_half(seed, tmp);
+            fs::rename(tmp, file);
+        }
+        (seed == 1001 ? h.a : h.b) = *read_layer(file.string(), "");
+    }
+    return h;
+}
+
+void print_agreement(const std::string& where, const bench::agreement& g) {
+    fmt::print(
+        "  {:<22} {:>6} px  difference {:>10.3e} +- {:.1e} (measured {:.3e}, noise {:.3e}, ratio {:.2f}): "
+        "{}\n",
+        where, g.pixels, g.difference, g.standard_error, g.measured, g.noise, g.ratio(),
+        g.within_noise() ? "within noise" : "DIFFER");
+}
+
+// Where the renderers' references differ: over the object pixels, then per mesh and at the edges.
+void check_agreement(const scene& s, const halves& iblab_ref, const halves& cycles_ref, const image& mesh_ids,
+                     const pixel_mask& objects) {
+    fmt::print("agreement, iblab's reference against Cycles' (relMSE units):\n");
+    print_agreement("object pixels",
+                    bench::references_agree(iblab_ref.a, iblab_ref.b, cycles_ref.a, cycles_ref.b, objects));
+    std::map<int, pixel_mask> per_mesh;
+    for (size_t p = 0; p < mesh_ids.data.size(); ++p) {
+        int id = int(mesh_ids.data[p]);
+        if (float(id) == id_background) continue;
+        pixel_mask& m = per_mesh[id];
+        if (m.empty()) m.resize(mesh_ids.data.size());
+        m[p] = 1;
+    }
+    for (const auto& [id, mask] : per_mesh) {
+        std::string name = "edges (mixed)";
+        for (const mesh& m : s.meshes)
+            if (m.gltf_mesh == id) name = "mesh " + m.name;
+        print_agreement(name,
+                        bench::references_agree(iblab_ref.a, iblab_ref.b, cycles_ref.a, cycles_ref.b, mask));
+    }
+}
+
+struct measurement {
+    std::vector<double> seconds, relmse;
+};
+
+void run(const settings& set, const std::string& card, integrator_type integrator) {
+    std::string name = fs::path(card).stem().string() + "_" + std::string(to_string(integrator));
+    scene s = load_scene({card, "", set.width, set.height});
+    fmt::print("\n{}: {}, {}x{}, load average {}\n", fs::path(card).filename().string(),
+               to_string(integrator), set.width, set.height, load_average());
+    image mesh_ids;
+    halves ref =
+        cached_halves(set, "iblab_" + name, set.ref_spp / 2, [&](uint64_t seed, const std::string& tmp) {
+            timed_render r = render_iblab(s, integrator, set.ref_spp / 2, seed, &mesh_ids);
+            write_exr(tmp, {{"", &r.beauty}, {"mesh_id", &mesh_ids}});
+        });
+    fs::path ids_file = set.cache / fmt::format("iblab_{}_{}x{}_{}spp_seed1001.exr", name, set.width,
+                                                set.height, set.ref_spp / 2);
+    mesh_ids = *read_layer(ids_file.string(), "mesh_id");
+    pixel_mask objects(mesh_ids.data.size());
+    for (size_t p = 0; p < objects.size(); ++p) objects[p] = mesh_ids.data[p] != id_background;
+    noise_floor_report own = noise_floor(ref.a, ref.a, ref.b, objects);
+    fmt::print("reference: iblab, 2 x {} spp, {} object pixels, its own relMSE {:.3e}\n", set.ref_spp / 2,
+               own.pixels, own.relmse.floor);
+
+    halves cycles_ref =
+        cached_halves(set, "cycles_" + name, set.check_spp / 2, [&](uint64_t seed, const std::string& tmp) {
+            render_cycles(set, card, integrator, set.check_spp / 2, seed, tmp);
+        });
+    check_agreement(s, ref, cycles_ref, mesh_ids, objects);
+
+    // [renderer][spp index]
+    std::array<std::array<measurement, timed_spps.size()>, 2> m;
+    fs::path scratch = set.cache / "scratch.exr";
+    for (int rep = 0; rep < set.reps; ++rep)
+        for (size_t k = 0; k < timed_spps.size(); ++k)
+            for (int turn = 0; turn < 2; ++turn) {
+                int which = (turn + rep) % 2;  // 0 iblab, 1 Cycles; who goes first swaps every repetition
+                uint64_t seed = 7 + uint64_t(rep) * 100 + k;
+                timed_render r = which == 0
+                                     ? render_iblab(s, integrator, timed_spps[k], seed)
+                                     : render_cycles(set, card, integrator, timed_spps[k], seed, scratch);
+                m[size_t(which)][k].seconds.push_back(r.seconds);
+                m[size_t(which)][k].relmse.push_back(
+                    noise_floor(r.beauty, ref.a, ref.b, objects).relmse.corrected);
+            }
+    fs::remove(scratch);
+
+    fmt::print("{:<8} {:>5} {:>10} {:>12} {:>13}   (medians of {})\n", "renderer", "spp", "seconds", "relMSE",
+               "efficiency", set.reps);
+    for (size_t which = 0; which < 2; ++which)
+        for (size_t k = 0; k < timed_spps.size(); ++k) {
+            double seconds = bench::median(m[which][k].seconds), relmse = bench::median(m[which][k].relmse);
+            fmt::print("{:<8} {:>5} {:>10.3f} {:>12.4e} {:>13.4g}\n", which == 0 ? "iblab" : "Cycles",
+                       timed_spps[k], seconds, relmse, bench::efficiency(relmse, seconds));
+        }
+    for (size_t which = 0; which < 2; ++which)
+        fmt::print("slope of log relMSE vs log spp, 64 to 256, {:<6}: {:.3f}\n",
+                   which == 0 ? "iblab" : "Cycles",
+                   bench::log_log_slope(64, bench::median(m[which][0].relmse), 256,
+                                        bench::median(m[which][1].relmse)));
+    for (size_t k = 0; k < timed_spps.size(); ++k) {
+        std::vector<double> error_ratio, speed_ratio, efficiency_ratio;
+        for (size_t r = 0; r < size_t(set.reps); ++r) {
+            double ei = m[0][k].relmse[r], ec = m[1][k].relmse[r], ti = m[0][k].seconds[r],
+                   tc = m[1][k].seconds[r];
+            error_ratio.push_back(ei / ec);
+            speed_ratio.push_back(tc / ti);
+            efficiency_ratio.push_back(bench::efficiency(ei, ti) / bench::efficiency(ec, tc));
+        }
+        fmt::print(
+            "{:>4} spp: iblab/Cycles relMSE per sample {:.3f}, Cycles/iblab seconds {:.3f}, "
+            "efficiency iblab/Cycles {:.3f} (goal >= 2)\n",
+            timed_spps[k], bench::median(error_ratio), bench::median(speed_ratio),
+            bench::median(efficiency_ratio));
+    }
+    // What a long render costs: the seconds of one more sample, without the fixed setup.
+    std::vector<double> marginal_i, marginal_c, marginal_ratio;
+    for (size_t r = 0; r < size_t(set.reps); ++r) {
+        double ti = bench::seconds_per_sample(64, m[0][0].seconds[r], 256, m[0][1].seconds[r]);
+        double tc = bench::seconds_per_sample(64, m[1][0].seconds[r], 256, m[1][1].seconds[r]);
+        marginal_i.push_back(ti);
+        marginal_c.push_back(tc);
+        marginal_ratio.push_back(bench::efficiency(m[0][1].relmse[r], ti) /
+                                 bench::efficiency(m[1][1].relmse[r], tc));
+    }
+    fmt::print(
+        "seconds per sample past the setup (256 - 64 spp): iblab {:.4f}, Cycles {:.4f}; efficiency "
+        "iblab/Cycles at 256 spp with these {:.3f}\n",
+        bench::median(marginal_i), bench::median(marginal_c), bench::median(marginal_ratio));
+    std::fflush(stdout);
+}
+
+}  // namespace
+
+int main() {
+    settings set;
+    set.blender = find_blender();
+    if (set.blender.empty()) {
+        fmt::print(
+            "bench_cycles: Blender not found (BLENDER or `blender` on PATH; make bench-deps installs it): "
+            "skipped\n");
+        return 0;
+    }
+    if (const char* size = getenv("BENCH_CYCLES_SIZE")) std::sscanf(size, "%dx%d", &set.width, &set.height);
+    if (const char* spp = getenv("BENCH_CYCLES_REF_SPP")) set.ref_spp = std::max(2, std::atoi(spp));
+    if (const char* spp = getenv("BENCH_CYCLES_CHECK_SPP")) set.check_spp = std::max(2, std::atoi(spp));
+    if (const char* reps = getenv("BENCH_CYCLES_REPS")) set.reps = std::max(1, std::atoi(reps));
+    std::stringstream cards(getenv("BENCH_CYCLES_SCENES") ? getenv("BENCH_CYCLES_SCENES") : "");
+    for (std::string card; std::getline(cards, card, ',');)
+        if (!card.empty()) set.cards.push_back(card);
+    if (set.cards.empty())
+        for (const char* card : {"diffuse_sunlit.json", "glass_sphere.json", "mirror_suzanne.json"})
+            set.cards.push_back(std::string(IBLAB_SCENES) + "/" + card);
+    fmt::print(
+        "bench_cycles on {} ({} threads), {} Cycles on the CPU, reference 2 x {} spp, Cycles' check "
+        "2 x {} spp, {} repetitions\n",
+        bench::cpu_model(), std::thread::hardware_concurrency(), blender_version(set.blender),
+        set.ref_spp / 2, set.check_spp / 2, set.reps);
+    try {
+        for (const std::string& card : set.cards)
+            for (integrator_type integrator : {integrator_type::path, integrator_type::direct})
+                run(set, card, integrator);
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "bench_cycles: {}\n", e.what());
+        return 1;
+    }
+    fmt::print("\nload average at the end: {}\n", load_average());
+    return 0;
+}
