@@ -162,31 +162,45 @@ void print_agreement(const std::string& where, const bench::agreement& g) {
         g.within_noise() ? "within noise" : "DIFFER");
 }
 
+struct named_mask {
+    std::string name;
+    pixel_mask mask;
+};
+
+// The pixels of each mesh, by the reference's mesh_id layer, and the edges (mixed ids).
+std::vector<named_mask> mesh_masks(const scene& s, const image& mesh_ids) {
+    std::map<int, pixel_mask> per_id;
+    for (size_t p = 0; p < mesh_ids.data.size(); ++p) {
+        int id = int(mesh_ids.data[p]);
+        if (float(id) == id_background) continue;
+        pixel_mask& m = per_id[id];
+        if (m.empty()) m.resize(mesh_ids.data.size());
+        m[p] = 1;
+    }
+    std::vector<named_mask> out;
+    for (auto& [id, mask] : per_id) {
+        std::string name = "edges (mixed)";
+        for (const mesh& m : s.meshes)
+            if (m.gltf_mesh == id) name = "mesh " + m.name;
+        out.push_back({name, std::move(mask)});
+    }
+    return out;
+}
+
 // Where the renderers' references differ: over the object pixels, then per mesh and at the edges.
-void check_agreement(const scene& s, const halves& iblab_ref, const halves& cycles_ref, const image& mesh_ids,
+void check_agreement(const halves& iblab_ref, const halves& cycles_ref, const std::vector<named_mask>& meshes,
                      const pixel_mask& objects) {
     fmt::print("agreement, iblab's reference against Cycles' (relMSE units):\n");
     print_agreement("object pixels",
                     bench::references_agree(iblab_ref.a, iblab_ref.b, cycles_ref.a, cycles_ref.b, objects));
-    std::map<int, pixel_mask> per_mesh;
-    for (size_t p = 0; p < mesh_ids.data.size(); ++p) {
-        int id = int(mesh_ids.data[p]);
-        if (float(id) == id_background) continue;
-        pixel_mask& m = per_mesh[id];
-        if (m.empty()) m.resize(mesh_ids.data.size());
-        m[p] = 1;
-    }
-    for (const auto& [id, mask] : per_mesh) {
-        std::string name = "edges (mixed)";
-        for (const mesh& m : s.meshes)
-            if (m.gltf_mesh == id) name = "mesh " + m.name;
-        print_agreement(name,
-                        bench::references_agree(iblab_ref.a, iblab_ref.b, cycles_ref.a, cycles_ref.b, mask));
-    }
+    for (const named_mask& m : meshes)
+        print_agreement(
+            m.name, bench::references_agree(iblab_ref.a, iblab_ref.b, cycles_ref.a, cycles_ref.b, m.mask));
 }
 
 struct measurement {
     std::vector<double> seconds, relmse;
+    std::vector<std::vector<double>> mesh_relmse;  // [mesh][repetition]
 };
 
 void run(const settings& set, const std::string& card, integrator_type integrator) {
@@ -213,7 +227,8 @@ void run(const settings& set, const std::string& card, integrator_type integrato
         cached_halves(set, "cycles_" + name, set.check_spp / 2, [&](uint64_t seed, const std::string& tmp) {
             render_cycles(set, card, integrator, set.check_spp / 2, seed, tmp);
         });
-    check_agreement(s, ref, cycles_ref, mesh_ids, objects);
+    std::vector<named_mask> meshes = mesh_masks(s, mesh_ids);
+    check_agreement(ref, cycles_ref, meshes, objects);
 
     // [renderer][spp index]
     std::array<std::array<measurement, timed_spps.size()>, 2> m;
@@ -227,8 +242,12 @@ void run(const settings& set, const std::string& card, integrator_type integrato
                                      ? render_iblab(s, integrator, timed_spps[k], seed)
                                      : render_cycles(set, card, integrator, timed_spps[k], seed, scratch);
                 m[size_t(which)][k].seconds.push_back(r.seconds);
-                m[size_t(which)][k].relmse.push_back(
-                    noise_floor(r.beauty, ref.a, ref.b, objects).relmse.corrected);
+                measurement& mk = m[size_t(which)][k];
+                mk.relmse.push_back(noise_floor(r.beauty, ref.a, ref.b, objects).relmse.corrected);
+                mk.mesh_relmse.resize(meshes.size());
+                for (size_t i = 0; i < meshes.size(); ++i)
+                    mk.mesh_relmse[i].push_back(
+                        noise_floor(r.beauty, ref.a, ref.b, meshes[i].mask).relmse.corrected);
             }
     fs::remove(scratch);
 
@@ -260,6 +279,15 @@ void run(const settings& set, const std::string& card, integrator_type integrato
             timed_spps[k], bench::median(error_ratio), bench::median(speed_ratio),
             bench::median(efficiency_ratio));
     }
+    // Where the per-sample error differs
+    std::string by_mesh;
+    for (size_t i = 0; i < meshes.size(); ++i) {
+        std::vector<double> ratio;
+        for (size_t r = 0; r < size_t(set.reps); ++r)
+            ratio.push_back(m[0][1].mesh_relmse[i][r] / m[1][1].mesh_relmse[i][r]);
+        by_mesh += fmt::format("{}{} {:.3f}", i ? ", " : "", meshes[i].name, bench::median(ratio));
+    }
+    fmt::print(" 256 spp, iblab/Cycles relMSE per sample by mesh: {}\n", by_mesh);
     // What a long render costs: the seconds of one more sample, without the fixed setup.
     std::vector<double> marginal_i, marginal_c, marginal_ratio;
     for (size_t r = 0; r < size_t(set.reps); ++r) {
