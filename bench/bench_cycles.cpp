@@ -16,14 +16,17 @@
 //   the median of the per-repetition ratios.
 // Seconds: iblab's BVH build and render call (environment sampler, every sample); Cycles' render
 // call (scene sync, BVH, the world's importance map, every sample). Neither counts loading the
-// scene or writing the image. Both use every core. The last line of each scene takes the fixed
-// setup out: the seconds per sample from the 256 and 64 spp times, what a long render pays.
+// scene or writing the image. Both use every core. On a shared machine the wall time depends on
+// what else runs; the CPU time (user + system of every thread, getrusage for iblab, the script's
+// time.process_time() for Cycles) much less, so the efficiency is given by both. The last line of each scene
+// takes the fixed setup out: the seconds per sample from the 256 and 64 spp times, what a long render pays.
 //
 // Without Blender (BLENDER=PATH, or `blender` on PATH) it says so in one line and exits 0.
 // Environment: BENCH_CYCLES_SIZE=WxH (160x120), BENCH_CYCLES_REF_SPP (4096),
 // BENCH_CYCLES_CHECK_SPP (1024), BENCH_CYCLES_REPS (3), BENCH_CYCLES_SCENES (comma-separated
 // cards; default: scenes/diffuse_sunlit.json, glass_sphere.json, mirror_suzanne.json).
 #include <fmt/core.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -91,12 +94,22 @@ std::string load_average() {
 
 struct timed_render {
     image beauty;
-    double seconds = 0;
+    double seconds = 0;      // wall
+    double cpu_seconds = 0;  // user + system, every thread: what the render asked of the machine
 };
+
+// This process's CPU time so far, every thread.
+double process_cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    auto seconds = [](timeval t) { return double(t.tv_sec) + double(t.tv_usec) * 1e-6; };
+    return seconds(u.ru_utime) + seconds(u.ru_stime);
+}
 
 timed_render render_iblab(const scene& s, integrator_type integrator, int spp, uint64_t seed,
                           image* mesh_ids = nullptr) {
     auto start = stopwatch_clock::now();
+    double cpu_start = process_cpu_seconds();
     bvh accel(s);
     double bvh_seconds = seconds_since(start);
     render_options o;
@@ -107,7 +120,7 @@ timed_render render_iblab(const scene& s, integrator_type integrator, int spp, u
     if (mesh_ids) o.aovs = {aov_kind::mesh_id};
     render_result r = render(s, accel, o);
     if (mesh_ids) *mesh_ids = r.layers[0].second;
-    return {std::move(r.beauty), bvh_seconds + r.seconds};
+    return {std::move(r.beauty), bvh_seconds + r.seconds, process_cpu_seconds() - cpu_start};
 }
 
 timed_render render_cycles(const settings& set, const std::string& card, integrator_type integrator, int spp,
@@ -127,7 +140,8 @@ timed_render render_cycles(const settings& set, const std::string& card, integra
     nlohmann::json j = nlohmann::json::parse(std::ifstream(stats));
     std::optional<image> beauty = read_layer(output.string(), "");
     if (!beauty || beauty->channels != 3) throw error(output.string(), "no RGB image in Cycles' output");
-    return {std::move(*beauty), j.at("render_seconds").get<double>()};
+    return {std::move(*beauty), j.at("render_seconds").get<double>(),
+            j.at("render_cpu_seconds").get<double>()};
 }
 
 struct halves {
@@ -199,7 +213,7 @@ void check_agreement(const halves& iblab_ref, const halves& cycles_ref, const st
 }
 
 struct measurement {
-    std::vector<double> seconds, relmse;
+    std::vector<double> seconds, cpu_seconds, relmse;
     std::vector<std::vector<double>> mesh_relmse;  // [mesh][repetition]
 };
 
@@ -242,6 +256,7 @@ void run(const settings& set, const std::string& card, integrator_type integrato
                                      ? render_iblab(s, integrator, timed_spps[k], seed)
                                      : render_cycles(set, card, integrator, timed_spps[k], seed, scratch);
                 m[size_t(which)][k].seconds.push_back(r.seconds);
+                m[size_t(which)][k].cpu_seconds.push_back(r.cpu_seconds);
                 measurement& mk = m[size_t(which)][k];
                 mk.relmse.push_back(noise_floor(r.beauty, ref.a, ref.b, objects).relmse.corrected);
                 mk.mesh_relmse.resize(meshes.size());
@@ -251,13 +266,15 @@ void run(const settings& set, const std::string& card, integrator_type integrato
             }
     fs::remove(scratch);
 
-    fmt::print("{:<8} {:>5} {:>10} {:>12} {:>13}   (medians of {})\n", "renderer", "spp", "seconds", "relMSE",
-               "efficiency", set.reps);
+    fmt::print("{:<8} {:>5} {:>10} {:>10} {:>12} {:>13} {:>13}   (medians of {})\n", "renderer", "spp",
+               "seconds", "CPU s", "relMSE", "efficiency", "eff. by CPU", set.reps);
     for (size_t which = 0; which < 2; ++which)
         for (size_t k = 0; k < timed_spps.size(); ++k) {
-            double seconds = bench::median(m[which][k].seconds), relmse = bench::median(m[which][k].relmse);
-            fmt::print("{:<8} {:>5} {:>10.3f} {:>12.4e} {:>13.4g}\n", which == 0 ? "iblab" : "Cycles",
-                       timed_spps[k], seconds, relmse, bench::efficiency(relmse, seconds));
+            double seconds = bench::median(m[which][k].seconds), cpu = bench::median(m[which][k].cpu_seconds),
+                   relmse = bench::median(m[which][k].relmse);
+            fmt::print("{:<8} {:>5} {:>10.3f} {:>10.3f} {:>12.4e} {:>13.4g} {:>13.4g}\n",
+                       which == 0 ? "iblab" : "Cycles", timed_spps[k], seconds, cpu, relmse,
+                       bench::efficiency(relmse, seconds), bench::efficiency(relmse, cpu));
         }
     for (size_t which = 0; which < 2; ++which)
         fmt::print("slope of log relMSE vs log spp, 64 to 256, {:<6}: {:.3f}\n",
@@ -265,19 +282,21 @@ void run(const settings& set, const std::string& card, integrator_type integrato
                    bench::log_log_slope(64, bench::median(m[which][0].relmse), 256,
                                         bench::median(m[which][1].relmse)));
     for (size_t k = 0; k < timed_spps.size(); ++k) {
-        std::vector<double> error_ratio, speed_ratio, efficiency_ratio;
+        std::vector<double> error_ratio, speed_ratio, efficiency_ratio, cpu_efficiency_ratio;
         for (size_t r = 0; r < size_t(set.reps); ++r) {
             double ei = m[0][k].relmse[r], ec = m[1][k].relmse[r], ti = m[0][k].seconds[r],
                    tc = m[1][k].seconds[r];
             error_ratio.push_back(ei / ec);
             speed_ratio.push_back(tc / ti);
             efficiency_ratio.push_back(bench::efficiency(ei, ti) / bench::efficiency(ec, tc));
+            cpu_efficiency_ratio.push_back(bench::efficiency(ei, m[0][k].cpu_seconds[r]) /
+                                           bench::efficiency(ec, m[1][k].cpu_seconds[r]));
         }
         fmt::print(
             "{:>4} spp: iblab/Cycles relMSE per sample {:.3f}, Cycles/iblab seconds {:.3f}, "
-            "efficiency iblab/Cycles {:.3f} (goal >= 2)\n",
+            "efficiency iblab/Cycles {:.3f}, by CPU time {:.3f} (goal >= 2)\n",
             timed_spps[k], bench::median(error_ratio), bench::median(speed_ratio),
-            bench::median(efficiency_ratio));
+            bench::median(efficiency_ratio), bench::median(cpu_efficiency_ratio));
     }
     // Where the per-sample error differs
     std::string by_mesh;

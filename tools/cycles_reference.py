@@ -35,7 +35,8 @@ stops there, Cycles does not unless --glossy-bounces 0). --diffuse-bounces, --gl
 
 --stats FILE writes a JSON of what the render measured: render_seconds (the wall time of Cycles'
 render call: scene sync, BVH, the world's importance map, every sample; not Blender's start-up,
-the glTF import or writing the file), spp, width, height, seed, threads, bounces, Blender version.
+the glTF import or writing the file), render_cpu_seconds (the CPU time of every thread over the
+same call), spp, width, height, seed, threads, bounces, Blender version.
 
 --index FILE also writes Cycles' object index pass (glTF node index + 1, 0 for the background;
 the first sample's object, not a filtered value) as a float EXR, for per-object masks.
@@ -427,14 +428,16 @@ def main():
         output = os.path.abspath(args.output)
         scene.render.filepath = output + ".tmp.exr"
         scene.render.use_file_extension = False
-        start = time.perf_counter()
+        start, cpu_start = time.perf_counter(), time.process_time()
         bpy.ops.render.render()
         render_seconds = time.perf_counter() - start
+        render_cpu_seconds = time.process_time() - cpu_start
         bpy.data.images["Render Result"].save_render(output + ".tmp.exr", scene=scene)
         os.replace(output + ".tmp.exr", output)
         if args.stats:
-            stats = {"render_seconds": render_seconds, "spp": args.spp, "width": width, "height": height,
-                     "seed": args.seed, "threads": scene.render.threads, "direct": args.direct,
+            stats = {"render_seconds": render_seconds, "render_cpu_seconds": render_cpu_seconds,
+                     "spp": args.spp, "width": width, "height": height, "seed": args.seed,
+                     "threads": scene.render.threads, "direct": args.direct,
                      "bounces": {"diffuse": args.diffuse_bounces, "glossy": args.glossy_bounces,
                                  "transmission": args.transmission_bounces},
                      "blender": bpy.app.version_string}
