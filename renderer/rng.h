@@ -105,8 +105,10 @@ class sampler {
     /// The next draw in turn, from draw 0.
     vec2 next2d() { return draw2d(draw_++); }
 
-    /// Two bounces' worth of Sobol draws: camera, channel, bounces 0 and 1.
-    static constexpr int stratified_draws = sample_dimension::light(2);
+    /// Eight bounces' worth of Sobol draws: camera, channel, bounces 0 to 7. Two were too few
+    /// behind glass: a floor seen through a glass ball is met at bounce 2, and hashed draws there
+    /// left the ball's pixels 1.5x noisier than Cycles' (bench_cycles, glass_sphere, direct).
+    static constexpr int stratified_draws = sample_dimension::light(8);
     /// What make_batch computes ahead: the draws every camera sample that hits uses (film,
     /// channel, and bounce 0's light, BSDF and lobe draws).
     static constexpr int precomputed_draws = sample_dimension::lobe_and_roulette(0) + 1;
