@@ -84,7 +84,10 @@ TEST(study, a_small_study_end_to_end) {
     ASSERT_GE(s.convergence.size(), 3u);
     for (size_t i = 1; i < s.convergence.size(); ++i)
         EXPECT_LT(s.convergence[i].error.flip_mean, s.convergence[i - 1].error.flip_mean) << i;
-    EXPECT_LT(s.convergence.back().error.relmse_corrected, s.convergence.front().error.relmse_corrected);
+    // (the raw relMSE: the corrected one subtracts the halves' difference, which one firefly in a
+    // half can make larger than a rung's whole error)
+    auto raw_relmse = [](const error_summary& e) { return e.relmse_corrected + e.relmse_floor; };
+    EXPECT_LT(raw_relmse(s.convergence.back().error), raw_relmse(s.convergence.front().error));
 
     // under a budget that some variants meet and others not, the choice meets it and none cheaper does
     std::vector<double> flips;
