@@ -4,7 +4,9 @@
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "approx/ao_bake.h"
@@ -34,6 +36,28 @@ using iblab::enum_name_text;
 /// shards failed).
 int command_status = 0;
 
+/// A number option's check: finite, and above zero (or at least zero). CLI11's PositiveNumber
+/// lets NaN and Inf through and names its range as 0 to 1.8e308.
+CLI::Validator number_check(bool zero_allowed) {
+    return CLI::Validator(
+        [zero_allowed](std::string& text) {
+            double value = 0;
+            bool number = CLI::detail::lexical_cast(text, value) && std::isfinite(value);
+            if (number && (value > 0 || (zero_allowed && value == 0))) return std::string();
+            return fmt::format("must be a {} number, not '{}'", zero_allowed ? "non-negative" : "positive",
+                               text);
+        },
+        zero_allowed ? "NON-NEGATIVE" : "POSITIVE");
+}
+const CLI::Validator positive = number_check(false), non_negative = number_check(true);
+const CLI::Validator finite(
+    [](std::string& text) {
+        double value = 0;
+        if (CLI::detail::lexical_cast(text, value) && std::isfinite(value)) return std::string();
+        return fmt::format("must be a finite number, not '{}'", text);
+    },
+    "FINITE");
+
 /// An option naming a value of an enum: checked against the enum's names, parsed into `value`.
 template <iblab::named_enum E>
 CLI::Option* add_enum_option(CLI::App* app, const std::string& name, E& value, const std::string& help) {
@@ -62,34 +86,30 @@ void add_render(CLI::App& app) {
                        "Environment map (required with a glTF; overrides the card's)");
     render->add_option("-o,--output", o.output, "Output EXR; also writes OUTPUT.json and a .png preview")
         ->capture_default_str();
-    render->add_option("--spp", o.render.spp, "Samples per pixel")
-        ->check(CLI::PositiveNumber)
-        ->capture_default_str();
+    render->add_option("--spp", o.render.spp, "Samples per pixel")->check(positive)->capture_default_str();
     render->add_option("--time", o.render.time_budget, "Time budget in seconds (whole passes)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive);
     render->add_option("--threads", o.render.threads, "Worker threads (default: every core)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(non_negative);
     add_enum_option(render, "--integrator", o.render.integrator,
                     "Full global illumination, or direct light only (no interreflection)");
     render->add_option("--max-depth", o.render.max_depth, "Most scattering events per path")
-        ->check(CLI::NonNegativeNumber)
+        ->check(non_negative)
         ->capture_default_str();
     render->add_option("--aov", aovs, "Extra layers, comma-separated: " + enum_name_text<iblab::aov_kind>());
     render
         ->add_option("--ao-distance", o.render.ao_distance, "Max distance of the AO rays (default: infinite)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive);
     render->add_option("--seed", o.render.seed, "Seed of the sample streams")->capture_default_str();
-    render->add_option("--width", o.scene.width, "Film width (overrides the card)")
-        ->check(CLI::PositiveNumber);
-    render->add_option("--height", o.scene.height, "Film height (overrides the card)")
-        ->check(CLI::PositiveNumber);
+    render->add_option("--width", o.scene.width, "Film width (overrides the card)")->check(positive);
+    render->add_option("--height", o.scene.height, "Film height (overrides the card)")->check(positive);
     render->add_flag("-q,--quiet", o.render.quiet, "No progress line");
     render->add_option("--sample-range", sample_range,
                        "A:B: only the sample indices A..B-1 of the --spp stream; writes OUTPUT.state for "
                        "iblab merge");
     render->add_option("--checkpoint", o.checkpoint, "Write the accumulated sums to this file (atomically)");
     render->add_option("--checkpoint-every", o.checkpoint_every, "Seconds between checkpoints")
-        ->check(CLI::NonNegativeNumber)
+        ->check(non_negative)
         ->capture_default_str();
     render->add_option("--resume", o.resume, "Continue the render of this checkpoint (and keep writing it)");
     render->callback([render] {
@@ -157,9 +177,9 @@ void add_bake_ao(CLI::App& app) {
     static iblab::ao_bake_options o;
     CLI::App* bake = app.add_subcommand("bake-ao", "Bake per-vertex ambient occlusion into a glTF (_AO)");
     bake->add_option("scene", input, "glTF (.gltf/.glb); the whole scene occludes")->required();
-    bake->add_option("--rays", o.rays, "Rays per vertex")->check(CLI::PositiveNumber)->capture_default_str();
+    bake->add_option("--rays", o.rays, "Rays per vertex")->check(positive)->capture_default_str();
     bake->add_option("--max-distance", o.max_distance, "Max distance of the rays (default: infinite)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive);
     bake->add_option("--seed", o.seed, "Seed of the ray streams")->capture_default_str();
     bake->add_option("-o,--output", output, "Output .glb; also writes OUTPUT.json")->required();
     bake->callback([] { iblab::bake_ao_command(input, output, o); });
@@ -191,15 +211,17 @@ void add_approx(CLI::App& app) {
     add_enum_option(ap, "--window", o.window, "SH ringing window for sh9");
     add_enum_option(ap, "--ao", o.ao, "AO baked per vertex, per pixel, or none");
     ap->add_option("--ao-rays", o.ao_rays, "AO rays per vertex or pixel")
-        ->check(CLI::PositiveNumber)
+        ->check(positive)
         ->capture_default_str();
     add_enum_option(ap, "--fresnel", o.fresnel, "Fresnel ratio");
-    ap->add_option("--fresnel-power", o.fresnel_power, "Schlick's power")->capture_default_str();
+    ap->add_option("--fresnel-power", o.fresnel_power, "Schlick's power")
+        ->check(finite)
+        ->capture_default_str();
     ap->add_option("--eta", eta, "n1 / n2 entering the glass (default: 1 / the material's IOR)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive);
     ap->add_option("--etas", etas,
                    "One eta per channel, e.g. 0.65,0.67,0.69 (default: from the Abbe number)");
-    ap->add_option("--spp", o.spp, "Samples per pixel")->check(CLI::PositiveNumber)->capture_default_str();
+    ap->add_option("--spp", o.spp, "Samples per pixel")->check(positive)->capture_default_str();
     ap->add_option("--seed", o.seed, "Seed (the same camera rays as iblab render's)")->capture_default_str();
     add_enum_option(ap, "--eval", o.eval,
                     "Where the vectors and Fresnel are computed (vertex: interpolated, as a vertex shader)");
@@ -207,9 +229,11 @@ void add_approx(CLI::App& app) {
     add_enum_option(ap, "--shading", o.shading,
                     "Lambertian surfaces: AO x irradiance, or plus Fresnel x reflection map");
     ap->add_option("--toon-ramps", ramps, "Toon ramps EDGE.png,DIFFUSE.png,SPECULAR.png (default: built in)");
-    ap->add_option("--shininess", o.toon.shininess, "Toon specular exponent")->capture_default_str();
-    ap->add_option("--width", options.scene.width, "Film width")->check(CLI::PositiveNumber);
-    ap->add_option("--height", options.scene.height, "Film height")->check(CLI::PositiveNumber);
+    ap->add_option("--shininess", o.toon.shininess, "Toon specular exponent")
+        ->check(finite)
+        ->capture_default_str();
+    ap->add_option("--width", options.scene.width, "Film width")->check(positive);
+    ap->add_option("--height", options.scene.height, "Film height")->check(positive);
     ap->callback([] {
         iblab::approx_options& o = options.approx;
         if (eta > 0) o.eta = eta;
@@ -232,7 +256,7 @@ void add_fit_fresnel(CLI::App* fit) {
     CLI::App* fresnel =
         fit->add_subcommand("fresnel", "Fit Schlick's eta and power to the exact Fresnel of an IOR");
     fresnel->add_option("--ior", o.ior, "Index of refraction of the glass (the other side: n = 1)")
-        ->check(CLI::PositiveNumber)
+        ->check(positive)
         ->capture_default_str();
     fresnel->add_flag("--inside", o.inside,
                       "From the glass out: the transmitted angle, F = 1 under total internal reflection");
@@ -242,10 +266,10 @@ void add_fit_fresnel(CLI::App* fit) {
                      "(the histogram of cos at the card's glass pixels)")
         ->capture_default_str();
     fresnel->add_option("--samples", o.samples, "Quadrature points over the measure")
-        ->check(CLI::PositiveNumber)
+        ->check(positive)
         ->capture_default_str();
     fresnel->add_option("--bins", options.bins, "Bins over cos of the scene measure's histogram")
-        ->check(CLI::PositiveNumber)
+        ->check(positive)
         ->capture_default_str();
     fresnel->add_option("-o,--output", options.output, "Output .json; the plot goes beside it (.png)")
         ->capture_default_str();
@@ -266,15 +290,15 @@ void add_fit_image(CLI::App* fit) {
         ->capture_default_str();
     img->add_option("--spp", im.fit.approx.spp,
                     "Approx samples per pixel (the ground truth's first camera rays)")
-        ->check(CLI::PositiveNumber)
+        ->check(positive)
         ->capture_default_str();
     img->add_option("--fresnel-power", im.fit.approx.fresnel_power, "Schlick's power to start from")
+        ->check(finite)
         ->capture_default_str();
     add_enum_option(img, "--eval", im.fit.approx.eval,
                     "Where the vectors and Fresnel are computed (vertex: interpolated, as a vertex shader)");
-    img->add_option("--width", im.scene.width, "Film width (overrides the card)")->check(CLI::PositiveNumber);
-    img->add_option("--height", im.scene.height, "Film height (overrides the card)")
-        ->check(CLI::PositiveNumber);
+    img->add_option("--width", im.scene.width, "Film width (overrides the card)")->check(positive);
+    img->add_option("--height", im.scene.height, "Film height (overrides the card)")->check(positive);
     img->add_option("-o,--output", im.output, "Output .json; the plot goes beside it (.png)")
         ->capture_default_str();
     img->callback([] {
@@ -295,9 +319,9 @@ void add_fit_ao_bounce(CLI::App* fit) {
                      "The ground truth: iblab render (path) --aov ao,irradiance,albedo,material_id output")
         ->required();
     bounce->add_option("--width", o.scene.width, "Film width (as the reference was rendered)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive);
     bounce->add_option("--height", o.scene.height, "Film height (as the reference was rendered)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive);
     bounce->add_option("-o,--output", o.output, "Output .json")->capture_default_str();
     bounce->callback([] { iblab::fit_ao_bounce_command(o); });
 }
@@ -329,7 +353,7 @@ void add_compare(CLI::App& app) {
     cmp->add_option("--map", o.map, "Error map with a colour bar (.png)");
     add_enum_option(cmp, "--map-kind", o.map_kind, "What the error map shows");
     cmp->add_option("--map-max", map_max, "Top of the colour bar (default: the mask's 99th percentile)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive);
     cmp->add_option("--colormap", o.colour_map, "inferno or magma")
         ->check(CLI::IsMember({"inferno", "magma"}))
         ->capture_default_str();
@@ -353,26 +377,26 @@ void add_study(CLI::App& app) {
         ->capture_default_str();
     CLI::Option* noise = st->add_option("--reference-noise", o.reference.noise_target,
                                         "Render the reference until its relative standard error is this")
-                             ->check(CLI::PositiveNumber)
+                             ->check(positive)
                              ->capture_default_str();
     st->add_option("--reference-time", o.reference.time_budget, "Render the reference for this many seconds")
-        ->check(CLI::PositiveNumber)
+        ->check(positive)
         ->excludes(noise);
     st->add_option("--reference-max-seconds", o.reference.max_seconds,
                    "With --reference-noise: stop there even if the noise is not reached")
-        ->check(CLI::PositiveNumber)
+        ->check(positive)
         ->capture_default_str();
     st->add_option("--direct-spp", o.reference.direct_spp,
                    "Samples per pixel of each half of the direct render")
-        ->check(CLI::PositiveNumber)
+        ->check(positive)
         ->capture_default_str();
     st->add_flag("--fresh", o.reference.fresh, "Render the reference again even if it is cached");
     st->add_option("--cache", o.reference.cache_dir, "The reference cache (default: ~/.cache/iblab/study)");
     st->add_option("--repeats", o.frame_repeats, "Frames timed per variant (the median is kept)")
-        ->check(CLI::PositiveNumber)
+        ->check(positive)
         ->capture_default_str();
-    st->add_option("--width", o.width, "Film width (overrides the cards)")->check(CLI::PositiveNumber);
-    st->add_option("--height", o.height, "Film height (overrides the cards)")->check(CLI::PositiveNumber);
+    st->add_option("--width", o.width, "Film width (overrides the cards)")->check(positive);
+    st->add_option("--height", o.height, "Film height (overrides the cards)")->check(positive);
     st->add_option("-o,--output", output, "Output folder: results.json, images/, charts/, report.html")
         ->required();
     st->callback([] {
@@ -417,11 +441,11 @@ void add_farm(CLI::App& app) {
     plan->add_option("cards", p.cards, "Scene cards")->required();
     plan->add_option("--spp", p.spp, "Samples per pixel of each of the two halves (seeds 0 and 1)")
         ->required()
-        ->check(CLI::PositiveNumber);
-    plan->add_option("--shards", p.shards, "Sample ranges per half")->required()->check(CLI::PositiveNumber);
+        ->check(positive);
+    plan->add_option("--shards", p.shards, "Sample ranges per half")->required()->check(positive);
     plan->add_option("-o,--output", p.output_dir, "The farm's folder")->required();
-    plan->add_option("--width", width, "Film width (overrides the cards)")->check(CLI::PositiveNumber);
-    plan->add_option("--height", height, "Film height (overrides the cards)")->check(CLI::PositiveNumber);
+    plan->add_option("--width", width, "Film width (overrides the cards)")->check(positive);
+    plan->add_option("--height", height, "Film height (overrides the cards)")->check(positive);
     plan->add_option("--integrator", p.integrator, "path or direct")
         ->check(CLI::IsMember(enum_name_list<iblab::integrator_type>()));
     plan->add_option("--aov", p.aovs, "Extra layers of every render (as iblab render --aov)");
@@ -435,11 +459,10 @@ void add_farm(CLI::App& app) {
     run->add_option("plan", r.plan, "DIR/plan.json")->required();
     add_enum_option(run, "--engine", r.engine, "local (a process pool here) or slurm (sbatch job arrays)");
     run->add_option("--jobs", r.local.jobs, "local: worker processes (default: one per core)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive);
     run->add_option("--partition", r.slurm.partition, "slurm: the partition");
     run->add_option("--time", r.slurm.time, "slurm: each job's time limit (sbatch --time)");
-    run->add_option("--cpus-per-task", r.slurm.cpus_per_task, "slurm: CPUs of each shard")
-        ->check(CLI::PositiveNumber);
+    run->add_option("--cpus-per-task", r.slurm.cpus_per_task, "slurm: CPUs of each shard")->check(positive);
     run->add_option("--sbatch-arg", r.slurm.sbatch_args, "slurm: another sbatch argument (repeatable)")
         ->allow_extra_args(false);
     run->callback([] { command_status = iblab::farm_run_command(r); });
@@ -466,6 +489,12 @@ int main(int argc, char** argv) {
     add_study(app);
     add_sweep(app);
     add_farm(app);
+    // CLI11's errors as one line, like the library's (its default adds a "Run with --help" line)
+    app.failure_message([](const CLI::App*, const CLI::Error& e) {
+        std::string line = e.what();
+        std::replace(line.begin(), line.end(), '\n', ' ');
+        return "iblab: error: " + line + "\n";
+    });
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
