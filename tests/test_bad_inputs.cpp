@@ -92,6 +92,9 @@ TEST(bad_inputs, every_case_of_the_corpus) {
         int code = WEXITSTATUS(r.wait_status);
         EXPECT_LT(code, 128) << "crashed: " << args << "\n" << r.err;
         EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+        // under the sanitizer build (make test-sanitize) a report exits 1, like a refusal
+        EXPECT_EQ(r.err.find("Sanitizer"), std::string::npos) << args << "\n" << r.err;
+        EXPECT_EQ(r.err.find("runtime error:"), std::string::npos) << args << "\n" << r.err;
         EXPECT_FALSE(std::regex_search(r.err, std::regex("\\b-?(nan|inf)\\b"))) << "a silent NaN: " << r.err;
         for (const nlohmann::json& words : c.at("expect"))
             EXPECT_NE(r.err.find(words.get<std::string>()), std::string::npos)
@@ -103,12 +106,10 @@ TEST(bad_inputs, every_case_of_the_corpus) {
         }
         ++failures_expected;
         EXPECT_NE(code, 0) << args << "\n" << r.err;
-        // one line, iblab's, or CLI11's about an option (which adds its "Run with --help" hint)
-        if (size_t at = r.err.find("iblab: error: "); at != std::string::npos) {
-            EXPECT_EQ(std::count(r.err.begin() + long(at), r.err.end(), '\n'), 1) << r.err;
-        } else {
-            EXPECT_NE(r.err.find("Run with --help"), std::string::npos) << r.err;
-        }
+        // one line, the last, for errors of the library and of CLI11 (options) alike
+        size_t at = r.err.find("iblab: error: ");
+        ASSERT_NE(at, std::string::npos) << args << "\n" << r.err;
+        EXPECT_EQ(std::count(r.err.begin() + long(at), r.err.end(), '\n'), 1) << r.err;
         EXPECT_TRUE(r.left.empty()) << "left behind:" << r.left << " by " << args;
     }
     EXPECT_GE(failures_expected, 40);

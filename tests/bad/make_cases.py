@@ -103,8 +103,13 @@ RENDER = ["--env", "{bad}/wide_8x4.pfm", "--width", "8", "--height", "8", "--spp
           "-o", "{out}/r.exr"]
 
 
+bad_gltfs = []  # (file, expect) of every glTF that render refuses: approx and bake-ao must too
+
+
 def render_gltf(name, expect, status="fail"):
     case(name, "render", ["{bad}/" + name] + RENDER, expect, status)
+    if status == "fail":
+        bad_gltfs.append((name, expect))
 
 
 good, good_data = quad_gltf()
@@ -262,6 +267,9 @@ def pfm(width, height, value=(1.0, 1.0, 1.0), special=None):
     return ("PF\n%d %d\n-1.0\n" % (width, height)).encode() + b"".join(reversed(rows))  # bottom row first
 
 
+bad_maps = []  # (card, map, format, expect) of every map that render refuses: approx and irradiance too
+
+
 def render_env(name, expect, status="fail", fmt=None):
     """The map through a card (with its format), so that every route into load_envmap is covered."""
     card = {"gltf": "good_quad.gltf", "environment": {"file": name}, "film": {"width": 8, "height": 8}}
@@ -270,6 +278,8 @@ def render_env(name, expect, status="fail", fmt=None):
     card_name = "card_env_" + os.path.splitext(name)[0] + (("_" + fmt) if fmt else "") + ".json"
     write(card_name, dump(card))
     case(card_name, "render", ["{bad}/" + card_name, "--spp", "1", "-q", "-o", "{out}/r.exr"], expect, status)
+    if status == "fail":
+        bad_maps.append((card_name, name, fmt, expect))
 
 
 write("nan_texel.pfm", pfm(8, 4, special=((3, 1), (1, nan, 1))))
@@ -302,9 +312,14 @@ render_env("not_an_image.exr", ["not_an_image.exr", "cannot read image"])
 render_env("no_such_map.exr", ["no_such_map.exr"])
 
 # --- scene cards ------------------------------------------------------------------------------
+bad_cards = []  # (card, expect) of every card that render refuses for what it says: approx too
+
+
 def render_card(name, card, expect, extra=()):
     write(name, card if isinstance(card, str) else dump(card))
     case(name, "render", ["{bad}/" + name, "--spp", "1", "-q", "-o", "{out}/r.exr"] + list(extra), expect)
+    if not extra:
+        bad_cards.append((name, expect))
 
 
 ENV = {"file": "wide_8x4.pfm"}
@@ -359,7 +374,11 @@ render_card("card_gltf_draco.json", {"gltf": "requires_draco.gltf", "environment
 # --- options ----------------------------------------------------------------------------------
 GOOD_CARD = "{bad}/card_env_wide_8x4_latlong.json"
 render_env("wide_8x4.pfm", [], status="ok", fmt="latlong")  # the good card the option cases use
-case("render_spp_zero", "render", [GOOD_CARD, "--spp", "0", "-o", "{out}/r.exr"], ["--spp"])
+case("render_spp_zero", "render", [GOOD_CARD, "--spp", "0", "-o", "{out}/r.exr"],
+     ["--spp: must be a positive number, not '0'"])
+case("render_ao_distance_nan", "render", [GOOD_CARD, "--ao-distance", "nan", "-o", "{out}/r.exr"],
+     ["--ao-distance", "positive number"])
+case("render_unknown_option", "render", [GOOD_CARD, "--sp", "4", "-o", "{out}/r.exr"], ["--sp"])
 case("render_width_negative", "render", [GOOD_CARD, "--width", "-4", "-o", "{out}/r.exr"], ["--width"])
 case("render_output_not_exr", "render", [GOOD_CARD, "--spp", "1", "-q", "-o", "{out}/r.png"],
      ["r.png", "must be an .exr"])
@@ -373,6 +392,9 @@ case("render_gltf_without_env", "render", ["{bad}/good_quad.gltf", "-o", "{out}/
 # approx, irradiance, bake-ao and compare with the same inputs
 APPROX = ["--width", "8", "--height", "8", "-o", "{out}/a.exr"]
 case("approx_eta_zero", "approx", [GOOD_CARD, "--eta", "0"] + APPROX, ["--eta"])
+case("approx_eta_nan", "approx", [GOOD_CARD, "--eta", "nan"] + APPROX, ["--eta", "positive number"])
+case("approx_fresnel_power_inf", "approx", [GOOD_CARD, "--fresnel-power", "inf"] + APPROX,
+     ["--fresnel-power", "finite number"])
 case("approx_etas_negative", "approx", [GOOD_CARD, "--etas", "0.6,-0.7,0.7"] + APPROX, ["--etas"])
 case("approx_draco", "approx", ["{bad}/requires_draco.gltf", "--env", "{bad}/wide_8x4.pfm"] + APPROX,
      ["requires_draco.gltf", "KHR_draco_mesh_compression"])
@@ -403,6 +425,8 @@ case("bake_ao_escape", "bake-ao", ["{bad}/buffer_escape.gltf"] + BAKE, ["leave t
 case("bake_ao_draco", "bake-ao", ["{bad}/requires_draco.glb"] + BAKE, ["KHR_draco_mesh_compression"])
 case("bake_ao_nan", "bake-ao", ["{bad}/nan_position.gltf"] + BAKE, ["nan_position.gltf", "not finite"])
 case("bake_ao_index", "bake-ao", ["{bad}/index_past_vertices.gltf"] + BAKE, ["out of range"])
+case("bake_ao_max_distance_inf", "bake-ao", ["{bad}/good_quad.gltf", "--max-distance", "inf"] + BAKE,
+     ["--max-distance", "positive number"])
 case("bake_ao_rays_zero", "bake-ao", ["{bad}/good_quad.gltf", "--rays", "0"] + BAKE, ["--rays"])
 
 write("small_8x4.pfm", pfm(8, 4, (0.5, 0.5, 0.5)))
@@ -415,6 +439,24 @@ case("compare_nan", "compare", ["{bad}/nan_texel.pfm", "{bad}/small_8x4.pfm", "-
      ["nan_texel.pfm"])
 case("compare_missing", "compare", ["{bad}/small_8x4.pfm", "{bad}/nowhere.exr", "-o", "{out}/c.json"],
      ["nowhere.exr"])
+
+# --- every command that reads a kind of file, with every bad file of that kind ----------------
+for name, expect in bad_gltfs:
+    case("approx " + name, "approx", ["{bad}/" + name, "--env", "{bad}/wide_8x4.pfm"] + APPROX, expect)
+    case("bake-ao " + name, "bake-ao", ["{bad}/" + name] + BAKE, expect)
+for card_name, expect in bad_cards:  # the card's own film size: --width would override a bad one
+    case("approx " + card_name, "approx", ["{bad}/" + card_name, "-o", "{out}/a.exr"], expect)
+for card_name, name, fmt, expect in bad_maps:
+    case("approx " + card_name, "approx", ["{bad}/" + card_name] + APPROX, expect)
+    case("irradiance " + card_name, "irradiance",
+         ["{bad}/" + name] + (["--format", fmt] if fmt else []) + IRR, expect)
+# the maps that are bad as images (not only as a layout) against compare, as either image
+for name in ["nan_texel.pfm", "inf_texel.pfm", "huge_header.pfm", "truncated.exr", "not_an_image.exr",
+             "no_such_map.exr"]:
+    case("compare test " + name, "compare", ["{bad}/" + name, "{bad}/small_8x4.pfm", "-o", "{out}/c.json"],
+         [name])
+    case("compare reference " + name, "compare",
+         ["{bad}/small_8x4.pfm", "{bad}/" + name, "-o", "{out}/c.json"], [name])
 
 write("cases.json", json.dumps(cases, indent=1) + "\n")
 print("wrote %d cases to %s" % (len(cases), os.path.join(HERE, "cases.json")))
