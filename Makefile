@@ -28,14 +28,16 @@ test: build format-check test-deps
 	cd $(BUILD) && ctest --output-on-failure --timeout 600
 
 # The whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/),
-# stopping at the first report; run by .ci/run after `make test`. Leak checking is off.
+# stopping at the first report; run by .ci/run after `make test`. Leak checking is off. The options
+# hold for the build too (test discovery runs the sanitized test binary) and reach every iblab the
+# tests start. A report exits 1; tests/test_bad_inputs.cpp also looks for one in every stderr.
 SANITIZE := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-test-sanitize: deps
+SANITIZE_ENV := ASAN_OPTIONS=halt_on_error=1:detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+test-sanitize: deps test-deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$(SANITIZE)" \
 	  -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE)"
-	cmake --build build-asan -j $(JOBS) --target iblab iblab_tests
-	cd build-asan && ASAN_OPTIONS=halt_on_error=1:detect_leaks=0 \
-	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ctest --output-on-failure --timeout 3000
+	$(SANITIZE_ENV) cmake --build build-asan -j $(JOBS) --target iblab iblab_tests
+	cd build-asan && $(SANITIZE_ENV) ctest --output-on-failure --timeout 3000
 
 # libFuzzer targets for the scene card, the glTF loader and the environment-map loader, built with
 # clang (build-fuzz/), each run FUZZ_SECONDS from the seeds of tests/bad/ and scenes/; new inputs
