@@ -95,7 +95,9 @@ TEST(bad_inputs, every_case_of_the_corpus) {
         // under the sanitizer build (make test-sanitize) a report exits 1, like a refusal
         EXPECT_EQ(r.err.find("Sanitizer"), std::string::npos) << args << "\n" << r.err;
         EXPECT_EQ(r.err.find("runtime error:"), std::string::npos) << args << "\n" << r.err;
-        EXPECT_FALSE(std::regex_search(r.err, std::regex("\\b-?(nan|inf)\\b"))) << "a silent NaN: " << r.err;
+        // (a value the user gave, quoted back in a refusal, is no silent NaN)
+        EXPECT_FALSE(std::regex_search(r.err, std::regex("(^|[^'\\w])-?(nan|inf)\\b")))
+            << "a silent NaN: " << r.err;
         for (const nlohmann::json& words : c.at("expect"))
             EXPECT_NE(r.err.find(words.get<std::string>()), std::string::npos)
                 << "expected '" << words.get<std::string>() << "' in: " << r.err << "from: " << args;
