@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "renderer/error.h"
 #include "renderer/memory_limit.h"
@@ -21,9 +22,20 @@ image read_all(const std::string& path, std::vector<std::string>* channel_names)
     // before allocating: a header can claim any size
     check_memory(path, fmt::format("a {}x{} image of {} channels", spec.width, spec.height, spec.nchannels),
                  double(spec.width) * double(spec.height) * double(spec.nchannels) * 4 * 2);
+    // an uncompressed format holds every pixel in the file (at least a bit a channel: PBM); a
+    // header that declares more is refused before allocating (a 48-byte PFM declaring 8000x4000
+    // took 20 s and 400 MB to fail under ASan: the environment map fuzzer's 1 exec/s)
+    std::error_code ec;
+    double file_bits = double(std::filesystem::file_size(path, ec)) * 8;
+    if (std::string(input->format_name()) == "pnm" && !ec &&
+        file_bits < double(spec.width) * double(spec.height) * double(spec.nchannels))
+        throw error(path, fmt::format("the file is too short for the {}x{} pixels its header declares",
+                                      spec.width, spec.height));
     image result(spec.width, spec.height, spec.nchannels);
-    if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, result.data.data()))
-        throw error(path, "cannot decode image (" + input->geterror() + ")");
+    if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, result.data.data())) {
+        std::string why = input->geterror();
+        throw error(path, "cannot decode image (" + (why.empty() ? "truncated or corrupt" : why) + ")");
+    }
     if (channel_names) *channel_names = spec.channelnames;
     return result;
 }

@@ -303,6 +303,9 @@ render_env("wide_8x4.pfm", ["wide_8x4.pfm", "unknown environment format 'panoram
 # a header that claims 200000 x 100000 texels, with four texels of data
 write("huge_header.pfm", b"PF\n200000 100000\n-1.0\n" + struct.pack("<12f", *([1.0] * 12)))
 render_env("huge_header.pfm", ["huge_header.pfm"])
+# a header of 800 x 400 texels, with four texels of data: refused before allocating
+write("short_data.pfm", b"PF\n800 400\n-1.0\n" + struct.pack("<12f", *([1.0] * 12)))
+render_env("short_data.pfm", ["short_data.pfm", "too short for the 800x400 pixels"])
 with open(os.path.join(ROOT, "tests", "data", "sunrise.exr"), "rb") as f:
     exr = f.read()
 write("truncated.exr", exr[:3000])
