@@ -124,20 +124,20 @@ void render_halves(const scene& s, const bvh& accel, const reference_options& o,
 
 // The farm's two halves of `card`, each checked to be a path render of this very scene (its
 // content's fingerprint, the film, the integrator and the depth the study asks for).
-struct farm_halves {
+struct farm_images {
     image a, b;
     int spp_per_half = 0;
     double seconds = 0;  // the merged renders' own rendering time, both halves
     std::vector<std::string> files;
 };
 
-farm_halves read_farm_halves(const scene& s, const std::string& card, const reference_options& o) {
+farm_images read_farm_images(const scene& s, const std::string& card, const reference_options& o) {
     const farm_reference found = require_farm_reference(o.farm_plan, card);
     render_command_options wanted_render;
     wanted_render.scene.path = card;
     wanted_render.render = options_for(o, integrator_type::path, found.spp_per_half, 0);
     const nlohmann::json wanted = render_identity(s, wanted_render);
-    farm_halves out;
+    farm_images out;
     out.spp_per_half = found.spp_per_half;
     out.files = {found.half_a, found.half_b};
     for (const std::string& file : out.files) {
@@ -195,10 +195,10 @@ study_reference make_reference(const scene& s, const bvh& accel, const std::stri
                                const std::function<void(const std::string&)>& progress) {
     namespace fs = std::filesystem;
     const bool cache = !card.empty();  // a scene made in code has no files to key it by
-    std::optional<farm_halves> farm;
+    std::optional<farm_images> farm;
     if (!o.farm_plan.empty()) {
         if (card.empty()) throw error("", "a farm's reference needs the scene's card");
-        farm = read_farm_halves(s, card, o);
+        farm = read_farm_images(s, card, o);
     }
     const std::string key =
         cache ? reference_cache_key(card, s, o, farm ? farm->files : std::vector<std::string>{}) : "";
