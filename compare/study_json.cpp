@@ -201,15 +201,7 @@ json sweep_json(const std::vector<study_sweep>& sweeps, size_t i) {
     json scenes = json::array(), crossings = json::array(), images = json::object(), charts = json::array();
     for (const study_sweep::reason& why : sw.scenes)
         scenes.push_back({{"scene", why.scene}, {"why", why.why}});
-    for (const sweep_crossing& c : r.crossings) {
-        json row = {{"method", c.method},
-                    {"condition", c.condition},
-                    {"metric", c.metric},
-                    {"threshold", c.threshold},
-                    {"first_exceeds_at", c.at ? json(*c.at) : json(nullptr)}};
-        if (!c.at) row["first_exceeds_at_note"] = "never over the swept range";
-        crossings.push_back(row);
-    }
+    for (const sweep_crossing& c : r.crossings) crossings.push_back(to_json(c));
     for (const sweep_chart& c : r.charts) {
         images[c.name] = folder + "/" + c.name + ".png";
         charts.push_back({{"name", c.name}, {"title", c.title}, {"svg", folder + "/" + c.name + ".svg"}});

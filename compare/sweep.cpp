@@ -146,11 +146,17 @@ int count_json(const nlohmann::json& j) {
     return n;
 }
 
-nlohmann::json crossing_json(const std::optional<double>& at) {
-    return at ? nlohmann::json(*at) : nlohmann::json(nullptr);
-}
-
 }  // namespace
+
+nlohmann::json to_json(const sweep_crossing& c) {
+    nlohmann::json row = {{"method", c.method},
+                          {"condition", c.condition},
+                          {"metric", c.metric},
+                          {"threshold", c.threshold},
+                          {"first_exceeds_at", c.at ? nlohmann::json(*c.at) : nlohmann::json(nullptr)}};
+    if (!c.at) row["first_exceeds_at_note"] = "never over the swept range";
+    return row;
+}
 
 int count_non_finite(const sweep_result& r) {
     int n = count_json(r.details);
@@ -197,12 +203,7 @@ nlohmann::json to_json(const sweep_result& r) {
                           {"series", series}});
     }
     nlohmann::json crossings = nlohmann::json::array();
-    for (const sweep_crossing& c : r.crossings)
-        crossings.push_back({{"method", c.method},
-                             {"condition", c.condition},
-                             {"metric", c.metric},
-                             {"threshold", c.threshold},
-                             {"first_exceeds_at", crossing_json(c.at)}});
+    for (const sweep_crossing& c : r.crossings) crossings.push_back(to_json(c));
     return {{"sweep", to_string(r.kind)}, {"quick", r.quick},
             {"swept", r.swept},           {"charts", charts},
             {"crossings", crossings},     {"details", r.details},

@@ -70,6 +70,9 @@ sweep_result run_sweep(const sweep_options& options);
 
 nlohmann::json to_json(const sweep_result& result);
 
+/// A crossing as JSON: where it never happens, `first_exceeds_at` is null with a note saying so.
+nlohmann::json to_json(const sweep_crossing& crossing);
+
 /// `iblab sweep NAME|all`: runs the sweep (or every sweep, each into DIR/NAME/) and writes
 /// DIR/results.json, DIR/NAME.svg and .png per chart and DIR/summary.txt, all or nothing (a
 /// temporary folder, then renamed). Throws iblab::error, also when a non-finite value is found.
