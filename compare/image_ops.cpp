@@ -72,32 +72,21 @@ std::string describe_transfer(transfer_function t, double gamma) {
 }
 
 bool is_ldr_file(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw error(path, "cannot read image (" + OIIO::geterror() + ")");
-    OIIO::TypeDesc format = in->spec().format;
-    return format.basetype != OIIO::TypeDesc::FLOAT && format.basetype != OIIO::TypeDesc::HALF &&
-           format.basetype != OIIO::TypeDesc::DOUBLE;
+    return !read_image_info(path).floating_point;
 }
 
 ldr_image read_ldr_image(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw error(path, "cannot read image (" + OIIO::geterror() + ")");
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1) throw error(path, "has no pixels");
+    image_file_info info;
+    image all = read_image(path, &info);  // integers mapped to [0, 1]
     ldr_image out;
-    out.colour_space = spec.get_string_attribute("oiio:ColorSpace");
+    out.colour_space = info.colour_space;
     out.transfer = transfer_of(path, out.colour_space, out.gamma);
-    out.bits = int(spec.format.size()) * 8;
-    if (int b = spec.get_int_attribute("oiio:BitsPerSample", 0); b > 0) out.bits = b;
-    // OpenImageIO maps integer pixels to [0, 1] when asked for float
-    std::vector<float> all(size_t(spec.width) * spec.height * size_t(spec.nchannels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
-        throw error(path, "cannot read image (" + in->geterror() + ")");
-    const int grey = spec.nchannels < 3;
-    out.linear = out.encoded = image(spec.width, spec.height, 3);
-    for (size_t p = 0; p < size_t(spec.width) * spec.height; ++p)
+    out.bits = info.bits_per_sample;
+    const int grey = all.channels < 3;
+    out.linear = out.encoded = image(all.width, all.height, 3);
+    for (size_t p = 0; p < size_t(all.width) * all.height; ++p)
         for (size_t c = 0; c < 3; ++c) {
-            float v = std::clamp(all[p * size_t(spec.nchannels) + (grey ? 0 : c)], 0.0f, 1.0f), linear = v;
+            float v = std::clamp(all.data[p * size_t(all.channels) + (grey ? 0 : c)], 0.0f, 1.0f), linear = v;
             switch (out.transfer) {
                 case transfer_function::srgb: linear = linear_from_srgb(v); break;
                 case transfer_function::linear: break;

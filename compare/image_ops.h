@@ -1,6 +1,6 @@
-// What compare/ takes from OpenImageIO (the only file of compare that touches it): reading
-// display-referred (LDR) images with their colour space, its image comparison and its perceptually
-// uniform colour maps.
+// What compare/ takes from OpenImageIO (the only file of compare that touches it): display-referred
+// (LDR) images decoded by their colour space (the file read by renderer/image.h), its image
+// comparison and its perceptually uniform colour maps.
 #pragma once
 
 #include <array>

@@ -25,8 +25,21 @@ struct image_layer {
     const image* pixels;
 };
 
-/// Reads any file OpenImageIO reads as linear float (no colour conversion). Throws iblab::error.
-image read_image(const std::string& path);
+/// What a file says of its pixels besides their values.
+struct image_file_info {
+    std::vector<std::string> channel_names;
+    std::string colour_space;  // OpenImageIO's "oiio:ColorSpace"; empty where the file names none
+    int bits_per_sample = 0;   // in the file
+    bool floating_point = false;  // half, float or double samples (else integers)
+};
+
+/// Reads any file OpenImageIO reads as float, integer samples mapped to [0, 1] (no colour
+/// conversion), and what the file says of them. A header that declares more than the file holds
+/// or the machine has is refused before allocating. Throws iblab::error naming the file.
+image read_image(const std::string& path, image_file_info* info = nullptr);
+
+/// The header's part of read_image: opens and checks the file, reads no pixels.
+image_file_info read_image_info(const std::string& path);
 
 /// One layer of a file written by write_exr: "" the beauty (R, G, B), else `name.R/G/B` or
 /// `name.Y`. Empty if the file has no such layer; throws iblab::error if it cannot be read.

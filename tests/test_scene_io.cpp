@@ -1,9 +1,11 @@
 // Loading scenes: glTF through tinygltf (transforms, indices, normals, materials, cameras,
 // lights), the scene card, and bad input: one clear line naming the file, a non-zero exit,
 // no partial output.
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -280,6 +282,71 @@ TEST(bad_input, environment_with_a_nan_texel) {
     write_exr(dir.file("nan.exr"), {{"", &env}});
     expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.glb --env " + dir.file("nan.exr"),
                          dir.file("nan.exr") + ": texel (5, 2) channel G is NaN", dir);
+}
+
+// The bytes of a file, and the offset of the 4-byte size of the EXR header attribute `name`.
+std::string file_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+void set_exr_attribute_size(const std::string& path, const std::string& name, const std::string& type,
+                            int32_t size, size_t nth = 0) {
+    std::string bytes = file_bytes(path), key = name + '\0' + type + '\0';
+    size_t at = bytes.find(key);
+    for (size_t i = 0; i < nth && at != std::string::npos; ++i) at = bytes.find(key, at + 1);
+    ASSERT_NE(at, std::string::npos) << name << " #" << nth;
+    std::memcpy(bytes.data() + at + key.size(), &size, 4);
+    std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// OpenEXR allocates what an attribute declares before reading it: a file of a few hundred bytes
+// declaring 1 GB is refused before it gets there, in the first header of the file and in the
+// second part of a multi-part file; a good multi-part file is read.
+TEST(bad_input, exr_attribute_larger_than_the_file) {
+    temp_dir dir;
+    image env(8, 4, 3);
+    env.at(1, 1, 0) = 2;
+    write_exr(dir.file("a.exr"), {{"", &env}});
+    ASSERT_EQ(read_image(dir.file("a.exr")).at(1, 1, 0), 2);
+    set_exr_attribute_size(dir.file("a.exr"), "compression", "compression", 1 << 30);
+    try {
+        read_image(dir.file("a.exr"));
+        FAIL() << "read";
+    } catch (const error& e) {
+        EXPECT_NE(std::string(e.what()).find(dir.file("a.exr") + ": its header's attribute 'compression' "
+                                                                 "declares 1073741824 bytes"),
+                  std::string::npos)
+            << e.what();
+    }
+    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.glb --env " + dir.file("a.exr"),
+                         "declares 1073741824 bytes", dir);
+
+    // two parts, each with its own header (OpenImageIO writes them as a multi-part file)
+    std::string multi = dir.file("two.exr");
+    {
+        auto out = OIIO::ImageOutput::create(multi);
+        ASSERT_TRUE(out && out->supports("multiimage"));
+        OIIO::ImageSpec specs[2] = {OIIO::ImageSpec(8, 4, 3, OIIO::TypeDesc::FLOAT),
+                                    OIIO::ImageSpec(2, 2, 1, OIIO::TypeDesc::HALF)};
+        specs[0].attribute("oiio:subimagename", "first");
+        specs[1].attribute("oiio:subimagename", "second");
+        specs[1].full_width = 8;  // the parts of a file share a display window
+        specs[1].full_height = 4;
+        ASSERT_TRUE(out->open(multi, 2, specs)) << out->geterror();
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, env.data.data()));
+        std::vector<float> small(4, 0.5f);
+        ASSERT_TRUE(out->open(multi, specs[1], OIIO::ImageOutput::AppendSubimage));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, small.data()));
+        ASSERT_TRUE(out->close());
+    }
+    EXPECT_EQ(read_image(multi).at(1, 1, 0), 2);
+    set_exr_attribute_size(multi, "compression", "compression", 1 << 30, 1);  // the second part's
+    try {
+        read_image(multi);
+        FAIL() << "read";
+    } catch (const error& e) {
+        EXPECT_NE(std::string(e.what()).find("declares 1073741824 bytes"), std::string::npos) << e.what();
+    }
 }
 
 TEST(bad_input, garbage_glb) {

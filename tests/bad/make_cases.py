@@ -310,6 +310,11 @@ with open(os.path.join(ROOT, "tests", "data", "sunrise.exr"), "rb") as f:
     exr = f.read()
 write("truncated.exr", exr[:3000])
 render_env("truncated.exr", ["truncated.exr"])
+# a header attribute that declares 2 GB in a file of 2000 bytes (OpenEXR would allocate it first)
+key = b"compression\0compression\0"
+at = exr.index(key) + len(key)
+write("exr_attribute_huge.exr", (exr[:at] + struct.pack("<i", 0x7fffff00) + exr[at + 4:])[:2000])
+render_env("exr_attribute_huge.exr", ["exr_attribute_huge.exr", "declares 2147483392 bytes"])
 write("not_an_image.exr", "this is not an OpenEXR file\n")
 render_env("not_an_image.exr", ["not_an_image.exr", "cannot read image"])
 render_env("no_such_map.exr", ["no_such_map.exr"])
@@ -455,7 +460,7 @@ for card_name, name, fmt, expect in bad_maps:
          ["{bad}/" + name] + (["--format", fmt] if fmt else []) + IRR, expect)
 # the maps that are bad as images (not only as a layout) against compare, as either image
 for name in ["nan_texel.pfm", "inf_texel.pfm", "huge_header.pfm", "truncated.exr", "not_an_image.exr",
-             "no_such_map.exr"]:
+             "exr_attribute_huge.exr", "no_such_map.exr"]:
     case("compare test " + name, "compare", ["{bad}/" + name, "{bad}/small_8x4.pfm", "-o", "{out}/c.json"],
          [name])
     case("compare reference " + name, "compare",
