@@ -11,6 +11,7 @@ add_compile_options(-Wall -Wextra -Wdouble-promotion)
 
 find_package(embree 3 REQUIRED)
 find_package(OpenImageIO REQUIRED)
+find_package(OpenEXR REQUIRED)
 find_package(TBB REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)

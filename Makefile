@@ -42,9 +42,11 @@ test-sanitize: deps test-deps
 # libFuzzer targets for the scene card, the glTF loader and the environment-map loader, built with
 # clang (build-fuzz/), each run FUZZ_SECONDS from the seeds of tests/bad/ and scenes/; new inputs
 # go to build-fuzz/corpus/. A crash stops it (its input is left as crash-*: copy it into tests/bad/).
+# A longer run by hand, a million inputs each: make fuzz FUZZ_LENGTH=-runs=1000000
 FUZZ_PACKAGES := clang-14 libclang-rt-14-dev
 FUZZERS := fuzz_scene_card fuzz_gltf fuzz_envmap
 FUZZ_SECONDS := 20
+FUZZ_LENGTH = -max_total_time=$(FUZZ_SECONDS)
 FUZZ_FLAGS := -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 fuzz: deps
 	@$(MAKE) --no-print-directory deps PACKAGES="$(FUZZ_PACKAGES)"
@@ -52,7 +54,7 @@ fuzz: deps
 	  -DCMAKE_CXX_FLAGS="$(FUZZ_FLAGS)"
 	cmake --build build-fuzz -j $(JOBS) --target $(FUZZERS)
 	for f in $(FUZZERS); do mkdir -p build-fuzz/corpus/$$f && \
-	  ASAN_OPTIONS=detect_leaks=0 build-fuzz/fuzz/$$f -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
+	  ASAN_OPTIONS=detect_leaks=0 build-fuzz/fuzz/$$f $(FUZZ_LENGTH) -detect_leaks=0 -max_len=65536 \
 	    -timeout=10 -artifact_prefix=build-fuzz/ build-fuzz/corpus/$$f tests/bad scenes || exit 1; done
 
 test-deps: deps

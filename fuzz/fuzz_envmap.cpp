@@ -1,5 +1,7 @@
-// libFuzzer: an environment map file (PFM or OpenEXR, by its first bytes) in every layout.
+// libFuzzer: an environment map file (PFM or OpenEXR, by its first bytes) in one of the layouts,
+// chosen by the input's length (mutations change it, so every layout meets every kind of file).
 // Bad input must throw iblab::error.
+#include <array>
 #include <cstring>
 
 #include "fuzz/fuzz_input.h"
@@ -7,13 +9,12 @@
 #include "renderer/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    static constexpr std::array formats = {"auto", "latlong", "cube", "angular"};
     bool pfm = size >= 2 && std::memcmp(data, "PF", 2) == 0;
     std::string path = iblab::fuzz::write_input(data, size, pfm ? "map.pfm" : "map.exr");
-    for (const char* format : {"auto", "latlong", "cube", "angular"}) {
-        try {
-            iblab::load_envmap(path, format);
-        } catch (const iblab::error&) {
-        }
+    try {
+        iblab::load_envmap(path, formats[size % formats.size()]);
+    } catch (const iblab::error&) {
     }
     return 0;
 }

@@ -8,4 +8,4 @@ target_include_directories(iblab_renderer
   PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(iblab_renderer
   PUBLIC fmt::fmt TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE embree OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF)
+  PRIVATE embree OpenImageIO::OpenImageIO OpenEXR::OpenEXRCore TinyGLTF::TinyGLTF)

@@ -1,9 +1,12 @@
 #include "renderer/image.h"
 
 #include <OpenImageIO/imageio.h>
+#include <openexr.h>
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -16,55 +19,94 @@ namespace iblab {
 
 namespace {
 
-// OpenEXR 3.1 allocates what a header attribute declares before reading it: a 1.6 KB file whose
-// string attribute claims 1.3 GB took 1.4 GB of memory to fail (the environment-map fuzzer's
-// timeouts). Walks the headers (a multi-part file has several, the list ends with an empty one)
-// and refuses an attribute larger than the rest of the file. A header that ends early is left to
-// OpenEXR, which names it.
-void check_exr_attribute_sizes(const std::string& path) {
-    std::ifstream file(path, std::ios::binary);
-    char magic[4] = {};
-    if (!file.read(magic, 4) || std::memcmp(magic, "\x76\x2f\x31\x01", 4) != 0) return;
-    std::error_code ec;
-    auto size = std::filesystem::file_size(path, ec);
-    if (ec) return;
-    uint32_t version = 0;
-    if (!file.read(reinterpret_cast<char*>(&version), 4)) return;
-    const bool multipart = version & 0x1000;
-    auto read_name = [&](std::string& name) {  // at most 255 bytes and a NUL (long names)
-        name.clear();
-        for (char c; file.get(c);) {
-            if (c == '\0') return true;
-            if (name.size() == 255) return false;
-            name += c;
-        }
-        return false;
-    };
-    std::string name, type;
-    for (bool first = true;; first = false) {  // each header
-        if (!read_name(name)) return;
-        if (name.empty() && (!multipart || !first)) return;  // the end of the header list
-        for (; !name.empty(); ) {                              // each attribute of this header
-            int32_t declared = 0;
-            if (!read_name(type) || !file.read(reinterpret_cast<char*>(&declared), 4)) return;
-            auto at = uint64_t(file.tellg());
-            if (declared < 0 || uint64_t(declared) > size - std::min<uint64_t>(size, at))
-                throw error(path, fmt::format("its header's attribute '{}' declares {} bytes, more than the file "
-                                              "holds (truncated or corrupt)", name, declared));
-            file.seekg(declared, std::ios::cur);
-            if (!read_name(name)) return;
-        }
-        if (!multipart) return;
+// OpenEXR's C++ library allocates what a header declares before it checks it against the file: a
+// 1.6 KB file whose string attribute claims 1.3 GB took 1.4 GB of memory to fail, and a data window
+// of any size gets its line buffers and chunk table (the environment-map fuzzer's timeouts). Its
+// core library reads every part's header checked against the file's size: a header it refuses
+// (strictly) is refused here in its words, and so is a part larger than the machine's memory or
+// with more chunks than the file has room for (8 bytes each in its table).
+void check_exr_header(const std::string& path) {
+    {
+        char magic[4] = {};
+        std::ifstream file(path, std::ios::binary);
+        if (!file.read(magic, 4) || std::memcmp(magic, "\x76\x2f\x31\x01", 4) != 0) return;
     }
+    static thread_local std::string first_message;
+    first_message.clear();
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER;
+    init.error_handler_fn = [](exr_const_context_t, exr_result_t code, const char* message) {
+        if (first_message.empty()) first_message = message ? message : exr_get_default_error_message(code);
+    };
+    exr_context_t context = nullptr;
+    std::unique_ptr<exr_context_t, void (*)(exr_context_t*)> finish(&context, [](exr_context_t* c) { exr_finish(c); });
+    if (exr_result_t result = exr_start_read(&context, path.c_str(), &init); result != EXR_ERR_SUCCESS)
+        throw error(path, "its OpenEXR header is invalid (" +
+                              (first_message.empty() ? std::string(exr_get_default_error_message(result))
+                                                     : first_message) +
+                              ")");
+    std::error_code ec;
+    double file_bytes = double(std::filesystem::file_size(path, ec));
+    int parts = 0;
+    exr_get_count(context, &parts);
+    for (int part = 0; part < parts; ++part) {
+        exr_attr_box2i_t window{};
+        const exr_attr_chlist_t* channels = nullptr;
+        int32_t chunks = 0;
+        if (exr_get_data_window(context, part, &window) != EXR_ERR_SUCCESS ||
+            exr_get_channels(context, part, &channels) != EXR_ERR_SUCCESS || !channels ||
+            exr_get_chunk_count(context, part, &chunks) != EXR_ERR_SUCCESS)
+            throw error(path, fmt::format("its OpenEXR header is invalid (part {})", part));
+        double width = double(window.max.x) - window.min.x + 1, height = double(window.max.y) - window.min.y + 1;
+        check_memory(path, fmt::format("a {}x{} image of {} channels", width, height, channels->num_channels),
+                     width * height * channels->num_channels * 4 * 2);
+        if (!ec && double(chunks) * 8 > file_bytes)
+            throw error(path, fmt::format("the file is too short for the {} chunks its header declares", chunks));
+    }
+}
+
+// The formats iblab reads (OpenImageIO's names): maps in OpenEXR, Radiance HDR and PFM, and the
+// display-referred images compare takes. The one the file's extension names is tried first, the
+// others by their first bytes; OpenImageIO left to itself tries each of its dozens of readers (a
+// corrupt .exr tried as a camera raw, a WebP, a DICOM ... took most of a bad map's time).
+constexpr std::array image_formats = {"openexr", "hdr", "pnm", "png", "jpeg", "tiff", "bmp"};
+constexpr const char* image_formats_text = "OpenEXR, Radiance HDR, PFM or PNM, PNG, JPEG, TIFF, BMP";
+
+std::unique_ptr<OIIO::ImageInput> open_known_format(const std::string& path) {
+    if (std::error_code ec; !std::filesystem::is_regular_file(path, ec))
+        throw error(path, std::filesystem::exists(path, ec) ? "not a file" : "no such file");
+    std::string extension = std::filesystem::path(path).extension().string();
+    if (!extension.empty()) extension.erase(0, 1);
+    for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+    static const auto extensions = OIIO::get_extension_map();
+    auto named = [&](const std::string& format) {
+        auto it = extensions.find(format);
+        return it != extensions.end() && std::find(it->second.begin(), it->second.end(), extension) != it->second.end();
+    };
+    std::vector<std::string> order;
+    for (const char* format : image_formats)
+        if (named(format)) order.insert(order.begin(), format); else order.push_back(format);
+    for (const std::string& format : order) {
+        std::unique_ptr<OIIO::ImageInput> input = OIIO::ImageInput::create(format, /*do_open=*/false);
+        if (!input || !input->valid_file(path)) continue;
+        OIIO::ImageSpec ignored;
+        if (!input->open(path, ignored)) {
+            std::string why = input->geterror();
+            throw error(path, "cannot read image (" + (why.empty() ? "truncated or corrupt" : why) + ")");
+        }
+        return input;
+    }
+    throw error(path, fmt::format("cannot read image (its bytes are none of the formats iblab reads: {})",
+                                  image_formats_text));
 }
 
 // Opens a file and checks what its header declares before anything is allocated for it.
 std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path) {
-    check_exr_attribute_sizes(path);
-    auto input = OIIO::ImageInput::open(path);
-    if (!input) throw error(path, "cannot read image (" + OIIO::geterror() + ")");
+    check_exr_header(path);
+    std::unique_ptr<OIIO::ImageInput> input = open_known_format(path);
     const OIIO::ImageSpec& spec = input->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw error(path, "image has no pixels");
+    if (spec.depth > 1) throw error(path, fmt::format("is a volume ({} slices), not an image", spec.depth));
     // before allocating: a header can claim any size
     check_memory(path, fmt::format("a {}x{} image of {} channels", spec.width, spec.height, spec.nchannels),
                  double(spec.width) * double(spec.height) * double(spec.nchannels) * 4 * 2);
@@ -100,24 +142,47 @@ image_file_info read_image_info(const std::string& path) {
 image read_image(const std::string& path, image_file_info* info) {
     auto input = open_checked(path);
     const OIIO::ImageSpec& spec = input->spec();
-    image result(spec.width, spec.height, spec.nchannels);
     auto decode_failed = [&] {
         std::string why = input->geterror();
         return error(path, "cannot decode image (" + (why.empty() ? "truncated or corrupt" : why) + ")");
     };
-    // Read in the file's own type and convert here: OIIO 2.4 converting while it reads allocates a
-    // 64 MB buffer per read whatever the image's size (66 ms for an 8x4 PFM under ASan, against
-    // 0.07 ms native). Channels of different types are read converted.
-    if (spec.channelformats.empty()) {
-        std::vector<unsigned char> native(spec.image_bytes(true));
-        if (!input->read_image(0, 0, 0, spec.nchannels, spec.format, native.data())) throw decode_failed();
-        size_t row_values = size_t(spec.width) * size_t(spec.nchannels), row_bytes = spec.scanline_bytes(true);
-        for (size_t y = 0; y < size_t(spec.height); ++y)  // by rows: a count is an int
-            if (!OIIO::convert_pixel_values(spec.format, native.data() + y * row_bytes, OIIO::TypeDesc::FLOAT,
-                                            result.data.data() + y * row_values, int(row_values)))
-                throw decode_failed();
-    } else if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, result.data.data())) {
-        throw decode_failed();
+    image result;
+    result.width = spec.width, result.height = spec.height, result.channels = spec.nchannels;
+    const size_t row_values = size_t(spec.width) * size_t(spec.nchannels);
+    if (!spec.channelformats.empty()) {  // channels of different types: OpenImageIO converts
+        result.data.resize(row_values * size_t(spec.height));
+        if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, result.data.data()))
+            throw decode_failed();
+    } else {
+        // Read as the file stores it (TypeDesc::UNKNOWN) and convert here: OIIO 2.4 given any type,
+        // even the file's own, allocates 64 MB per read whatever the image's size (66 ms for an 8x4
+        // PFM under ASan, against 0.07 ms). Read in bands of about 1 MB (whole rows of tiles) into an
+        // image with room for 16 floats a byte of the file (maps hold 1 to 4) that grows past that as
+        // it is read: a file that declares more pixels than it holds fails before they are allocated.
+        const size_t row_bytes = spec.scanline_bytes(true);
+        int band = int(std::clamp<size_t>((size_t(1) << 20) / row_bytes, 1, size_t(spec.height)));
+        if (spec.tile_width > 0) band = std::max(1, band / spec.tile_height) * spec.tile_height;
+        std::unique_ptr<unsigned char[]> native(new unsigned char[size_t(band) * row_bytes]);  // not cleared
+        std::error_code ec;
+        size_t file_floats = 16 * size_t(std::filesystem::file_size(path, ec));
+        result.data.reserve(
+            std::min(row_values * size_t(spec.height), std::max(file_floats, size_t(band) * row_values)));
+        for (int y = 0; y < spec.height; y += band) {
+            int rows = std::min(band, spec.height - y), y0 = spec.y + y;
+            bool read = spec.tile_width > 0
+                            ? input->read_tiles(0, 0, spec.x, spec.x + spec.width, y0, y0 + rows, spec.z, spec.z + 1, 0,
+                                                spec.nchannels, OIIO::TypeDesc::UNKNOWN, native.get())
+                            : input->read_scanlines(0, 0, y0, y0 + rows, spec.z, 0, spec.nchannels,
+                                                    OIIO::TypeDesc::UNKNOWN, native.get());
+            if (!read) throw decode_failed();
+            size_t at = result.data.size();
+            result.data.resize(at + size_t(rows) * row_values);
+            for (size_t r = 0; r < size_t(rows); ++r)  // by rows: a count is an int
+                if (!OIIO::convert_pixel_values(spec.format, native.get() + r * row_bytes, OIIO::TypeDesc::FLOAT,
+                                                result.data.data() + at + r * row_values, int(row_values)))
+                    throw decode_failed();
+        }
+        result.data.shrink_to_fit();  // the image outgrew its room
     }
     if (info) *info = info_of(spec);
     return result;

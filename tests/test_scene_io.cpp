@@ -299,9 +299,9 @@ void set_exr_attribute_size(const std::string& path, const std::string& name, co
     std::ofstream(path, std::ios::binary) << bytes;
 }
 
-// OpenEXR allocates what an attribute declares before reading it: a file of a few hundred bytes
-// declaring 1 GB is refused before it gets there, in the first header of the file and in the
-// second part of a multi-part file; a good multi-part file is read.
+// OpenEXR's C++ library allocates what an attribute declares before reading it: a file of a few
+// hundred bytes declaring 1 GB is refused before it gets there, in the first header of the file and
+// in the second part of a multi-part file; a good multi-part file is read.
 TEST(bad_input, exr_attribute_larger_than_the_file) {
     temp_dir dir;
     image env(8, 4, 3);
@@ -313,13 +313,13 @@ TEST(bad_input, exr_attribute_larger_than_the_file) {
         read_image(dir.file("a.exr"));
         FAIL() << "read";
     } catch (const error& e) {
-        EXPECT_NE(std::string(e.what()).find(dir.file("a.exr") + ": its header's attribute 'compression' "
-                                                                 "declares 1073741824 bytes"),
+        EXPECT_NE(std::string(e.what()).find(dir.file("a.exr") + ": its OpenEXR header is invalid (Attribute "
+                                                                 "'compression': Invalid size 1073741824"),
                   std::string::npos)
             << e.what();
     }
     expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.glb --env " + dir.file("a.exr"),
-                         "declares 1073741824 bytes", dir);
+                         "Invalid size 1073741824", dir);
 
     // two parts, each with its own header (OpenImageIO writes them as a multi-part file)
     std::string multi = dir.file("two.exr");
@@ -345,8 +345,47 @@ TEST(bad_input, exr_attribute_larger_than_the_file) {
         read_image(multi);
         FAIL() << "read";
     } catch (const error& e) {
-        EXPECT_NE(std::string(e.what()).find("declares 1073741824 bytes"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("Invalid size 1073741824"), std::string::npos) << e.what();
     }
+}
+
+// read_image reads in bands of about 1 MB: an image of several bands, scanline and tiled (bands of
+// whole rows of tiles, the last one short), comes back texel for texel; a PNG named .exr is read by
+// its bytes.
+TEST(image, bands_of_scanlines_and_of_tiles_read_back_exactly) {
+    temp_dir dir;
+    auto value = [](int x, int y, int c) { return float((x * 7 + y * 13 + c) % 61) / 4; };  // exact in half
+    image wide(4096, 100, 3);  // 48 KB a row: five bands, the last short
+    for (int y = 0; y < wide.height; ++y)
+        for (int x = 0; x < wide.width; ++x)
+            for (int c = 0; c < 3; ++c) wide.at(x, y, c) = value(x, y, c);
+    write_exr(dir.file("wide.exr"), {{"", &wide}});
+    EXPECT_EQ(read_image(dir.file("wide.exr")).data, wide.data);
+
+    image tiled(8192, 50, 3);  // 48 KB a row of halves: bands of 16 rows (one row of tiles), the last of 2
+    for (int y = 0; y < tiled.height; ++y)
+        for (int x = 0; x < tiled.width; ++x)
+            for (int c = 0; c < 3; ++c) tiled.at(x, y, c) = value(x, y, c);
+    {
+        auto out = OIIO::ImageOutput::create(dir.file("tiled.exr"));
+        OIIO::ImageSpec spec(tiled.width, tiled.height, 3, OIIO::TypeDesc::HALF);
+        spec.tile_width = spec.tile_height = 16;
+        ASSERT_TRUE(out->open(dir.file("tiled.exr"), spec) &&
+                    out->write_image(OIIO::TypeDesc::FLOAT, tiled.data.data()) && out->close());
+    }
+    image_file_info info;
+    image back = read_image(dir.file("tiled.exr"), &info);
+    EXPECT_TRUE(info.floating_point);
+    EXPECT_EQ(info.bits_per_sample, 16);
+    EXPECT_EQ(back.data, tiled.data);
+
+    image small(5, 3, 3);
+    small.at(4, 2, 1) = 1;
+    write_png(dir.file("png.exr"), small, "a PNG under another name");
+    image png = read_image(dir.file("png.exr"), &info);
+    EXPECT_FALSE(info.floating_point);
+    EXPECT_EQ(png.at(4, 2, 1), 1);
+    EXPECT_EQ(png.at(3, 2, 1), 0);
 }
 
 TEST(bad_input, garbage_glb) {

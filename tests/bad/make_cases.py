@@ -314,7 +314,7 @@ render_env("truncated.exr", ["truncated.exr"])
 key = b"compression\0compression\0"
 at = exr.index(key) + len(key)
 write("exr_attribute_huge.exr", (exr[:at] + struct.pack("<i", 0x7fffff00) + exr[at + 4:])[:2000])
-render_env("exr_attribute_huge.exr", ["exr_attribute_huge.exr", "declares 2147483392 bytes"])
+render_env("exr_attribute_huge.exr", ["exr_attribute_huge.exr", "header is invalid", "Invalid size 2147483392"])
 write("not_an_image.exr", "this is not an OpenEXR file\n")
 render_env("not_an_image.exr", ["not_an_image.exr", "cannot read image"])
 render_env("no_such_map.exr", ["no_such_map.exr"])
