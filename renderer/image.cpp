@@ -1,8 +1,8 @@
 #include "renderer/image.h"
 
 #include <OpenImageIO/imageio.h>
-#include <openexr.h>
 #include <fmt/core.h>
+#include <openexr.h>
 
 #include <algorithm>
 #include <array>
@@ -39,7 +39,8 @@ void check_exr_header(const std::string& path) {
         if (first_message.empty()) first_message = message ? message : exr_get_default_error_message(code);
     };
     exr_context_t context = nullptr;
-    std::unique_ptr<exr_context_t, void (*)(exr_context_t*)> finish(&context, [](exr_context_t* c) { exr_finish(c); });
+    std::unique_ptr<exr_context_t, void (*)(exr_context_t*)> finish(&context,
+                                                                    [](exr_context_t* c) { exr_finish(c); });
     if (exr_result_t result = exr_start_read(&context, path.c_str(), &init); result != EXR_ERR_SUCCESS)
         throw error(path, "its OpenEXR header is invalid (" +
                               (first_message.empty() ? std::string(exr_get_default_error_message(result))
@@ -57,11 +58,13 @@ void check_exr_header(const std::string& path) {
             exr_get_channels(context, part, &channels) != EXR_ERR_SUCCESS || !channels ||
             exr_get_chunk_count(context, part, &chunks) != EXR_ERR_SUCCESS)
             throw error(path, fmt::format("its OpenEXR header is invalid (part {})", part));
-        double width = double(window.max.x) - window.min.x + 1, height = double(window.max.y) - window.min.y + 1;
+        int64_t width = int64_t(window.max.x) - window.min.x + 1,
+                height = int64_t(window.max.y) - window.min.y + 1;
         check_memory(path, fmt::format("a {}x{} image of {} channels", width, height, channels->num_channels),
-                     width * height * channels->num_channels * 4 * 2);
+                     double(width) * double(height) * channels->num_channels * 4 * 2);
         if (!ec && double(chunks) * 8 > file_bytes)
-            throw error(path, fmt::format("the file is too short for the {} chunks its header declares", chunks));
+            throw error(path,
+                        fmt::format("the file is too short for the {} chunks its header declares", chunks));
     }
 }
 
@@ -81,11 +84,15 @@ std::unique_ptr<OIIO::ImageInput> open_known_format(const std::string& path) {
     static const auto extensions = OIIO::get_extension_map();
     auto named = [&](const std::string& format) {
         auto it = extensions.find(format);
-        return it != extensions.end() && std::find(it->second.begin(), it->second.end(), extension) != it->second.end();
+        return it != extensions.end() &&
+               std::find(it->second.begin(), it->second.end(), extension) != it->second.end();
     };
     std::vector<std::string> order;
     for (const char* format : image_formats)
-        if (named(format)) order.insert(order.begin(), format); else order.push_back(format);
+        if (named(format))
+            order.insert(order.begin(), format);
+        else
+            order.push_back(format);
     for (const std::string& format : order) {
         std::unique_ptr<OIIO::ImageInput> input = OIIO::ImageInput::create(format, /*do_open=*/false);
         if (!input || !input->valid_file(path)) continue;
@@ -128,8 +135,8 @@ image_file_info info_of(const OIIO::ImageSpec& spec) {
     info.colour_space = spec.get_string_attribute("oiio:ColorSpace");
     info.bits_per_sample = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size()) * 8);
     auto base = OIIO::TypeDesc::BASETYPE(spec.format.basetype);
-    info.floating_point = base == OIIO::TypeDesc::FLOAT || base == OIIO::TypeDesc::HALF ||
-                          base == OIIO::TypeDesc::DOUBLE;
+    info.floating_point =
+        base == OIIO::TypeDesc::FLOAT || base == OIIO::TypeDesc::HALF || base == OIIO::TypeDesc::DOUBLE;
     return info;
 }
 
@@ -169,16 +176,18 @@ image read_image(const std::string& path, image_file_info* info) {
             std::min(row_values * size_t(spec.height), std::max(file_floats, size_t(band) * row_values)));
         for (int y = 0; y < spec.height; y += band) {
             int rows = std::min(band, spec.height - y), y0 = spec.y + y;
-            bool read = spec.tile_width > 0
-                            ? input->read_tiles(0, 0, spec.x, spec.x + spec.width, y0, y0 + rows, spec.z, spec.z + 1, 0,
-                                                spec.nchannels, OIIO::TypeDesc::UNKNOWN, native.get())
-                            : input->read_scanlines(0, 0, y0, y0 + rows, spec.z, 0, spec.nchannels,
-                                                    OIIO::TypeDesc::UNKNOWN, native.get());
+            bool read =
+                spec.tile_width > 0
+                    ? input->read_tiles(0, 0, spec.x, spec.x + spec.width, y0, y0 + rows, spec.z, spec.z + 1,
+                                        0, spec.nchannels, OIIO::TypeDesc::UNKNOWN, native.get())
+                    : input->read_scanlines(0, 0, y0, y0 + rows, spec.z, 0, spec.nchannels,
+                                            OIIO::TypeDesc::UNKNOWN, native.get());
             if (!read) throw decode_failed();
             size_t at = result.data.size();
             result.data.resize(at + size_t(rows) * row_values);
             for (size_t r = 0; r < size_t(rows); ++r)  // by rows: a count is an int
-                if (!OIIO::convert_pixel_values(spec.format, native.get() + r * row_bytes, OIIO::TypeDesc::FLOAT,
+                if (!OIIO::convert_pixel_values(spec.format, native.get() + r * row_bytes,
+                                                OIIO::TypeDesc::FLOAT,
                                                 result.data.data() + at + r * row_values, int(row_values)))
                     throw decode_failed();
         }

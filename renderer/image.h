@@ -28,8 +28,8 @@ struct image_layer {
 /// What a file says of its pixels besides their values.
 struct image_file_info {
     std::vector<std::string> channel_names;
-    std::string colour_space;  // OpenImageIO's "oiio:ColorSpace"; empty where the file names none
-    int bits_per_sample = 0;   // in the file
+    std::string colour_space;     // OpenImageIO's "oiio:ColorSpace"; empty where the file names none
+    int bits_per_sample = 0;      // in the file
     bool floating_point = false;  // half, float or double samples (else integers)
 };
 

@@ -315,6 +315,12 @@ key = b"compression\0compression\0"
 at = exr.index(key) + len(key)
 write("exr_attribute_huge.exr", (exr[:at] + struct.pack("<i", 0x7fffff00) + exr[at + 4:])[:2000])
 render_env("exr_attribute_huge.exr", ["exr_attribute_huge.exr", "header is invalid", "Invalid size 2147483392"])
+# found by the environment-map fuzzer: a string attribute declaring 1.3 GB (OpenEXR's C++ library
+# allocated it, 1.4 GB of memory, before finding the file too short)
+key = b"string\0"
+at = exr.index(key) + len(key)
+write("exr_string_huge.exr", (exr[:at] + struct.pack("<i", 0x4D4D4DBB) + exr[at + 4:])[:1657])
+render_env("exr_string_huge.exr", ["exr_string_huge.exr", "header is invalid", "Invalid size 1296911803"])
 write("not_an_image.exr", "this is not an OpenEXR file\n")
 render_env("not_an_image.exr", ["not_an_image.exr", "cannot read image"])
 render_env("no_such_map.exr", ["no_such_map.exr"])
