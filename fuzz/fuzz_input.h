@@ -12,16 +12,25 @@
 
 namespace iblab::fuzz {
 
-inline std::filesystem::path scratch() {
-    static const std::filesystem::path dir = [] {
-        auto d = std::filesystem::temp_directory_path() / ("iblab_fuzz_" + std::to_string(getpid()));
-        std::filesystem::create_directories(d);
+// The process's scratch folder, removed when the fuzzer exits.
+struct scratch_folder {
+    std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("iblab_fuzz_" + std::to_string(getpid()));
+    scratch_folder() {
+        std::filesystem::create_directories(dir);
         for (const char* f : {"good_quad.gltf", "wide_8x4.pfm"})
-            std::filesystem::copy_file(std::filesystem::path(IBLAB_BAD) / f, d / f,
+            std::filesystem::copy_file(std::filesystem::path(IBLAB_BAD) / f, dir / f,
                                        std::filesystem::copy_options::overwrite_existing);
-        return d;
-    }();
-    return dir;
+    }
+    ~scratch_folder() {
+        std::error_code ignored;
+        std::filesystem::remove_all(dir, ignored);
+    }
+};
+
+inline const std::filesystem::path& scratch() {
+    static const scratch_folder folder;
+    return folder.dir;
 }
 
 inline std::string write_input(const uint8_t* data, size_t size, const std::string& name) {
