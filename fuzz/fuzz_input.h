@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -32,6 +33,17 @@ inline const std::filesystem::path& scratch() {
     static const scratch_folder folder;
     return folder.dir;
 }
+
+}  // namespace iblab::fuzz
+
+// Inputs may declare images of any size: past 256 MiB they are refused (IBLAB_MEMORY_LIMIT_MB), so
+// that the fuzzer's time goes to inputs rather than to clearing memory the sanitizer tracks.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+    setenv("IBLAB_MEMORY_LIMIT_MB", "256", 1);
+    return 0;
+}
+
+namespace iblab::fuzz {
 
 inline std::string write_input(const uint8_t* data, size_t size, const std::string& name) {
     std::string path = (scratch() / name).string();

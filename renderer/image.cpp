@@ -23,8 +23,8 @@ namespace {
 // 1.6 KB file whose string attribute claims 1.3 GB took 1.4 GB of memory to fail, and a data window
 // of any size gets its line buffers and chunk table (the environment-map fuzzer's timeouts). Its
 // core library reads every part's header checked against the file's size: a header it refuses
-// (strictly) is refused here in its words, and so is a part larger than the machine's memory or
-// with more chunks than the file has room for (8 bytes each in its table).
+// (strictly) is refused here in its words, and so is a part larger than the memory limit or with
+// more chunks than the file has room for (8 bytes each in its table).
 void check_exr_header(const std::string& path) {
     {
         char magic[4] = {};
@@ -54,14 +54,17 @@ void check_exr_header(const std::string& path) {
         exr_attr_box2i_t window{};
         const exr_attr_chlist_t* channels = nullptr;
         int32_t chunks = 0;
+        uint64_t chunk_bytes = 0;
         if (exr_get_data_window(context, part, &window) != EXR_ERR_SUCCESS ||
             exr_get_channels(context, part, &channels) != EXR_ERR_SUCCESS || !channels ||
-            exr_get_chunk_count(context, part, &chunks) != EXR_ERR_SUCCESS)
+            exr_get_chunk_count(context, part, &chunks) != EXR_ERR_SUCCESS ||
+            exr_get_chunk_unpacked_size(context, part, &chunk_bytes) != EXR_ERR_SUCCESS)
             throw error(path, fmt::format("its OpenEXR header is invalid (part {})", part));
         int64_t width = int64_t(window.max.x) - window.min.x + 1,
                 height = int64_t(window.max.y) - window.min.y + 1;
         check_memory(path, fmt::format("a {}x{} image of {} channels", width, height, channels->num_channels),
-                     double(width) * double(height) * channels->num_channels * 4 * 2);
+                     double(width) * double(height) * channels->num_channels * 4 * 2 +
+                         4 * double(chunk_bytes));  // and the library's buffers, a few chunks
         if (!ec && double(chunks) * 8 > file_bytes)
             throw error(path,
                         fmt::format("the file is too short for the {} chunks its header declares", chunks));

@@ -388,6 +388,38 @@ TEST(image, bands_of_scanlines_and_of_tiles_read_back_exactly) {
     EXPECT_EQ(png.at(3, 2, 1), 0);
 }
 
+// IBLAB_MEMORY_LIMIT_MB lowers the limit below the machine's memory (a shared node's share), and a
+// value that is not a number of MiB is refused, naming the variable.
+TEST(bad_input, memory_limit_from_the_environment) {
+    temp_dir dir;
+    image env(1024, 512, 3);  // 6 MiB of floats, 12 with the reading's copy, 13 with OpenEXR's buffers
+    write_exr(dir.file("map.exr"), {{"", &env}});
+    struct restore {
+        ~restore() { unsetenv("IBLAB_MEMORY_LIMIT_MB"); }
+    } restored;
+    setenv("IBLAB_MEMORY_LIMIT_MB", "8", 1);
+    try {
+        read_image(dir.file("map.exr"));
+        FAIL() << "read under 8 MiB";
+    } catch (const error& e) {
+        EXPECT_NE(std::string(e.what()).find(
+                      "would need 13 MiB of memory, more than IBLAB_MEMORY_LIMIT_MB's 8 MiB"),
+                  std::string::npos)
+            << e.what();
+    }
+    setenv("IBLAB_MEMORY_LIMIT_MB", "64", 1);
+    EXPECT_EQ(read_image(dir.file("map.exr")).width, 1024);
+    setenv("IBLAB_MEMORY_LIMIT_MB", "lots", 1);
+    try {
+        read_image(dir.file("map.exr"));
+        FAIL() << "read with a limit of 'lots'";
+    } catch (const error& e) {
+        EXPECT_NE(std::string(e.what()).find("IBLAB_MEMORY_LIMIT_MB: must be a number of MiB"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 TEST(bad_input, garbage_glb) {
     temp_dir dir;
     std::ofstream(dir.file("bad.glb")) << "garbage";
