@@ -34,6 +34,12 @@ inline const std::filesystem::path& scratch() {
     return folder.dir;
 }
 
+inline std::string write_input(const uint8_t* data, size_t size, const std::string& name) {
+    std::string path = (scratch() / name).string();
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
+    return path;
+}
+
 }  // namespace iblab::fuzz
 
 // Inputs may declare images of any size: past 256 MiB they are refused (IBLAB_MEMORY_LIMIT_MB), so
@@ -42,13 +48,3 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     setenv("IBLAB_MEMORY_LIMIT_MB", "256", 1);
     return 0;
 }
-
-namespace iblab::fuzz {
-
-inline std::string write_input(const uint8_t* data, size_t size, const std::string& name) {
-    std::string path = (scratch() / name).string();
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
-    return path;
-}
-
-}  // namespace iblab::fuzz

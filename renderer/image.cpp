@@ -19,6 +19,14 @@ namespace iblab {
 
 namespace {
 
+// Before allocating (a header can claim any size): the image's floats and the copy read into them,
+// and `other_bytes` more.
+void check_image_memory(const std::string& path, int64_t width, int64_t height, int channels,
+                        double other_bytes) {
+    check_memory(path, fmt::format("a {}x{} image of {} channels", width, height, channels),
+                 double(width) * double(height) * channels * 4 * 2 + other_bytes);
+}
+
 // OpenEXR's C++ library allocates what a header declares before it checks it against the file: a
 // 1.6 KB file whose string attribute claims 1.3 GB took 1.4 GB of memory to fail, and a data window
 // of any size gets its line buffers and chunk table (the environment-map fuzzer's timeouts). Its
@@ -62,9 +70,8 @@ void check_exr_header(const std::string& path) {
             throw error(path, fmt::format("its OpenEXR header is invalid (part {})", part));
         int64_t width = int64_t(window.max.x) - window.min.x + 1,
                 height = int64_t(window.max.y) - window.min.y + 1;
-        check_memory(path, fmt::format("a {}x{} image of {} channels", width, height, channels->num_channels),
-                     double(width) * double(height) * channels->num_channels * 4 * 2 +
-                         4 * double(chunk_bytes));  // and the library's buffers, a few chunks
+        check_image_memory(path, width, height, channels->num_channels,
+                           4 * double(chunk_bytes));  // and the library's buffers, a few chunks
         if (!ec && double(chunks) * 8 > file_bytes)
             throw error(path,
                         fmt::format("the file is too short for the {} chunks its header declares", chunks));
@@ -117,9 +124,7 @@ std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path) {
     const OIIO::ImageSpec& spec = input->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw error(path, "image has no pixels");
     if (spec.depth > 1) throw error(path, fmt::format("is a volume ({} slices), not an image", spec.depth));
-    // before allocating: a header can claim any size
-    check_memory(path, fmt::format("a {}x{} image of {} channels", spec.width, spec.height, spec.nchannels),
-                 double(spec.width) * double(spec.height) * double(spec.nchannels) * 4 * 2);
+    check_image_memory(path, spec.width, spec.height, spec.nchannels, 0);
     // an uncompressed format holds every pixel in the file (at least a bit a channel: PBM); a
     // header that declares more is refused before allocating (a 48-byte PFM declaring 8000x4000
     // took 20 s and 400 MB to fail under ASan)

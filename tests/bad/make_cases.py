@@ -310,16 +310,21 @@ with open(os.path.join(ROOT, "tests", "data", "sunrise.exr"), "rb") as f:
     exr = f.read()
 write("truncated.exr", exr[:3000])
 render_env("truncated.exr", ["truncated.exr"])
+
+
+def exr_declaring(key, size, length):
+    """sunrise.exr's first `length` bytes, the attribute whose name and type end in `key` declaring
+    `size` bytes."""
+    at = exr.index(key) + len(key)
+    return (exr[:at] + struct.pack("<i", size) + exr[at + 4:])[:length]
+
+
 # a header attribute that declares 2 GB in a file of 2000 bytes (OpenEXR would allocate it first)
-key = b"compression\0compression\0"
-at = exr.index(key) + len(key)
-write("exr_attribute_huge.exr", (exr[:at] + struct.pack("<i", 0x7fffff00) + exr[at + 4:])[:2000])
+write("exr_attribute_huge.exr", exr_declaring(b"compression\0compression\0", 0x7fffff00, 2000))
 render_env("exr_attribute_huge.exr", ["exr_attribute_huge.exr", "header is invalid", "Invalid size 2147483392"])
 # found by the environment-map fuzzer: a string attribute declaring 1.3 GB (OpenEXR's C++ library
 # allocated it, 1.4 GB of memory, before finding the file too short)
-key = b"string\0"
-at = exr.index(key) + len(key)
-write("exr_string_huge.exr", (exr[:at] + struct.pack("<i", 0x4D4D4DBB) + exr[at + 4:])[:1657])
+write("exr_string_huge.exr", exr_declaring(b"string\0", 0x4D4D4DBB, 1657))
 render_env("exr_string_huge.exr", ["exr_string_huge.exr", "header is invalid", "Invalid size 1296911803"])
 write("not_an_image.exr", "this is not an OpenEXR file\n")
 render_env("not_an_image.exr", ["not_an_image.exr", "cannot read image"])
