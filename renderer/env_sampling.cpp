@@ -103,7 +103,7 @@ env_sampler::lookup_result env_sampler::lookup(vec3 world_dir) const {
 env_sampler::located env_sampler::locate(vec3 world_dir) const {
     vec3 map_dir = map_from_world(*env_, world_dir);
     int texel = texel_index(*env_, map_dir);
-    __builtin_prefetch(&texels_[size_t(texel)]);
+    prefetch(&texels_[size_t(texel)]);
     return {texel, map_dir};
 }
 

@@ -46,13 +46,9 @@ class env_sampler {
     located locate(vec3 world_dir) const;
     lookup_result lookup(const located& where) const;
 
-    /// Starts loading what sample(u) reads first, so that a caller can overlap the memory
-    /// latency of a large map with ray traversal: the guide entry of the conditional CDF...
-    void prefetch_sample(vec2 u) const { table_.prefetch(u); }
-    /// ...and, once that entry is in cache, the CDF entries and the texel entry it leads to.
-    void prefetch_sampled_texel(vec2 u) const {
-        __builtin_prefetch(&texels_[size_t(table_.prefetch_cdf(u))]);
-    }
+    /// Starts loading the CDF entries and the texel entry that sample(u) reads, so that a caller
+    /// can overlap the memory latency of a large map with other work.
+    void prefetch_sampled_texel(vec2 u) const { prefetch(&texels_[size_t(table_.prefetch_cdf(u))]); }
 
   private:
     float jacobian(int texel, vec3 map_dir) const;

@@ -8,6 +8,7 @@
 
 #include "renderer/huge_pages.h"
 #include "renderer/math.h"
+#include "renderer/prefetch.h"
 
 namespace iblab {
 
@@ -73,19 +74,13 @@ class grid_distribution {
         return {row * width_ + col,
                 {remainder(kx, c.cdf[col], c.cdf[col + 1]), remainder(ky, m[row], m[row + 1])}};
     }
-    /// Starts loading the guide entry that sample(u) reads in its row (the marginal's tables
-    /// are small and stay in cache)...
-    void prefetch(vec2 u) const {
-        int row = marginal().find(uint32_t(u.y * 0x1p24f));
-        __builtin_prefetch(
-            &conditional_guide_[guide_offset(row) + (uint32_t(u.x * 0x1p24f) >> guide_shift_)]);
-    }
-    /// ...and, once it is in cache, the CDF entry the scan starts at; returns the cell there,
-    /// the cell sample(u) gives or one just before it.
+    /// Reads the guide entry that sample(u) reads in its row (the marginal's tables are small
+    /// and stay in cache) and starts loading the CDF entry the scan starts at; returns the cell
+    /// there, the cell sample(u) gives or one just before it.
     int prefetch_cdf(vec2 u) const {
         int row = marginal().find(uint32_t(u.y * 0x1p24f));
         uint32_t i = conditional_guide_[guide_offset(row) + (uint32_t(u.x * 0x1p24f) >> guide_shift_)];
-        __builtin_prefetch(&conditional_cdf_[size_t(row) * size_t(width_ + 1) + i]);
+        prefetch(&conditional_cdf_[size_t(row) * size_t(width_ + 1) + i]);
         return row * width_ + int(i);
     }
     float probability(int index) const { return probabilities_[size_t(index)]; }

@@ -1,5 +1,6 @@
 // The image is bit-identical for a seed whatever the thread count; and the sampler's first
 // draws are the (0,2)-sequence they are meant to be.
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -53,44 +54,51 @@ TEST(determinism, packets_of_paths_trace_what_single_paths_trace) {
     bvh accel(s);
     env_sampler env(s.env);
     render_context ctx{s, accel, env};
-    trace_options options;
-    options.ao = options.irradiance = options.visible_irradiance = true;
     auto same = [](vec3 a, vec3 b) { return std::memcmp(&a, &b, sizeof(vec3)) == 0; };
-    for (uint32_t pass = 0; pass < 2; ++pass)
-        for (int y0 = 0; y0 < 48; y0 += 4)
-            for (int x0 = 0; x0 < 64; x0 += 4) {
-                // a whole block, and a block's first row alone (a packet with idle lanes)
-                for (int rows : {4, 1}) {
-                    std::vector<sampler> beauty, aov;
-                    std::vector<camera_sample> samples;
-                    std::vector<sample_result> expected;
-                    beauty.reserve(16), aov.reserve(16);
-                    for (int y = y0; y < y0 + rows; ++y)
-                        for (int x = x0; x < x0 + 4; ++x) {
-                            beauty.push_back(pixel_sampler(7, x, y, 64, pass));
-                            aov.push_back(pixel_sampler(8, x, y, 64, pass));
-                            vec2 f = film_sample(beauty.back(), x, y);
-                            ray r{s.camera.position, camera_direction(s.camera, s.film, f.x, f.y)};
-                            samples.push_back({r, &beauty.back(), &aov.back()});
-                            sampler b = pixel_sampler(7, x, y, 64, pass),
-                                    a = pixel_sampler(8, x, y, 64, pass);
-                            film_sample(b, x, y);
-                            expected.push_back(trace_sample(ctx, options, r, b, a));
+    // every integrator and light strategy: they make different shadow tests at each bounce
+    for (integrator_type integrator : {integrator_type::path, integrator_type::direct})
+        for (light_sampling light : {light_sampling::mis, light_sampling::bsdf, light_sampling::env})
+            for (uint32_t pass = 0; pass < 2; ++pass)
+                for (int y0 = 0; y0 < 48; y0 += 4)
+                    for (int x0 = 0; x0 < 64; x0 += 4) {
+                        // a whole block, and a block's first row alone (a packet with idle lanes)
+                        for (int rows : {4, 1}) {
+                            trace_options options;
+                            options.integrator = integrator;
+                            options.light = light;
+                            options.ao = options.irradiance = options.visible_irradiance = true;
+                            std::vector<sampler> beauty, aov;
+                            std::vector<camera_sample> samples;
+                            std::vector<sample_result> expected;
+                            beauty.reserve(16), aov.reserve(16);
+                            for (int y = y0; y < y0 + rows; ++y)
+                                for (int x = x0; x < x0 + 4; ++x) {
+                                    beauty.push_back(pixel_sampler(7, x, y, 64, pass));
+                                    aov.push_back(pixel_sampler(8, x, y, 64, pass));
+                                    vec2 f = film_sample(beauty.back(), x, y);
+                                    ray r{s.camera.position, camera_direction(s.camera, s.film, f.x, f.y)};
+                                    samples.push_back({r, &beauty.back(), &aov.back()});
+                                    sampler b = pixel_sampler(7, x, y, 64, pass),
+                                            a = pixel_sampler(8, x, y, 64, pass);
+                                    film_sample(b, x, y);
+                                    expected.push_back(trace_sample(ctx, options, r, b, a));
+                                }
+                            std::vector<sample_result> got(samples.size());
+                            trace_samples(ctx, options, samples, got);
+                            SCOPED_TRACE(fmt::format("{} integrator, {} light sampling",
+                                                     to_string(integrator), to_string(light)));
+                            for (size_t i = 0; i < got.size(); ++i) {
+                                const sample_result &g = got[i], &e = expected[i];
+                                ASSERT_TRUE(same(g.radiance, e.radiance) && g.rays == e.rays &&
+                                            same(g.first.albedo, e.first.albedo) &&
+                                            same(g.first.normal, e.first.normal) &&
+                                            g.first.depth == e.first.depth && g.first.ao == e.first.ao &&
+                                            same(g.first.irradiance, e.first.irradiance) &&
+                                            same(g.first.visible_irradiance, e.first.visible_irradiance))
+                                    << "block " << x0 << ", " << y0 << " lane " << i;
+                            }
                         }
-                    std::vector<sample_result> got(samples.size());
-                    trace_samples(ctx, options, samples, got);
-                    for (size_t i = 0; i < got.size(); ++i) {
-                        const sample_result &g = got[i], &e = expected[i];
-                        ASSERT_TRUE(same(g.radiance, e.radiance) && g.rays == e.rays &&
-                                    same(g.first.albedo, e.first.albedo) &&
-                                    same(g.first.normal, e.first.normal) && g.first.depth == e.first.depth &&
-                                    g.first.ao == e.first.ao &&
-                                    same(g.first.irradiance, e.first.irradiance) &&
-                                    same(g.first.visible_irradiance, e.first.visible_irradiance))
-                            << "block " << x0 << ", " << y0 << " lane " << i;
                     }
-                }
-            }
 }
 
 TEST(sampler, sobol_second_dimension_is_the_known_sequence) {
