@@ -27,23 +27,6 @@ RTCRay to_embree(const ray& r) {
     return e;
 }
 
-// The lanes of a packet; an inactive lane gets an empty ray.
-void to_embree16(std::span<const ray> rays, std::span<const bool> active, int (&valid)[16], RTCRay16& e) {
-    for (size_t k = 0; k < 16; ++k) {
-        bool on = k < rays.size() && active[k];
-        valid[k] = on ? -1 : 0;
-        ray r = on ? rays[k] : ray{};
-        e.org_x[k] = r.origin.x, e.org_y[k] = r.origin.y, e.org_z[k] = r.origin.z;
-        e.dir_x[k] = r.direction.x, e.dir_y[k] = r.direction.y, e.dir_z[k] = r.direction.z;
-        e.tnear[k] = 0;
-        e.tfar[k] = r.tmax;
-        e.time[k] = 0;
-        e.mask[k] = ~0u;
-        e.id[k] = 0;
-        e.flags[k] = 0;
-    }
-}
-
 }  // namespace
 
 struct bvh::impl {
@@ -70,8 +53,18 @@ struct bvh::impl {
             coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
         alignas(64) int valid[16];
         alignas(64) RTCRayHit16 rh;
-        to_embree16(rays, active, valid, rh.ray);
         for (size_t k = 0; k < 16; ++k) {
+            bool on = k < rays.size() && active[k];
+            valid[k] = on ? -1 : 0;
+            ray r = on ? rays[k] : ray{};
+            rh.ray.org_x[k] = r.origin.x, rh.ray.org_y[k] = r.origin.y, rh.ray.org_z[k] = r.origin.z;
+            rh.ray.dir_x[k] = r.direction.x, rh.ray.dir_y[k] = r.direction.y, rh.ray.dir_z[k] = r.direction.z;
+            rh.ray.tnear[k] = 0;
+            rh.ray.tfar[k] = r.tmax;
+            rh.ray.time[k] = 0;
+            rh.ray.mask[k] = ~0u;
+            rh.ray.id[k] = 0;
+            rh.ray.flags[k] = 0;
             rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
             rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
         }
@@ -84,17 +77,6 @@ struct bvh::impl {
                 hits[k] = hit{rh.ray.tfar[k], int(rh.hit.geomID[k]), int(rh.hit.primID[k]), rh.hit.u[k],
                               rh.hit.v[k]};
         }
-    }
-
-    void occluded16(std::span<const ray> rays, std::span<const bool> active, std::span<bool> blocked) const {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        alignas(64) int valid[16];
-        alignas(64) RTCRay16 r16;
-        to_embree16(rays, active, valid, r16);
-        rtcOccluded16(valid, scene, &context, &r16);
-        for (size_t k = 0; k < rays.size(); ++k) blocked[k] = active[k] && r16.tfar[k] < 0;
     }
 
     bool occluded(const ray& r) const {
@@ -154,15 +136,6 @@ void bvh::intersect(std::span<const ray> rays, std::span<const bool> active,
         for (size_t k = 0; k < rays.size(); ++k)
             if (active[k]) ray_log->push_back({rays[k], false});
     impl_->intersect16(rays, active, hits, coherent);
-}
-
-void bvh::occluded(std::span<const ray> rays, std::span<const bool> active, std::span<bool> blocked) const {
-    IBLAB_CHECK(rays.size() <= size_t(packet_size) && active.size() >= rays.size() &&
-                blocked.size() >= rays.size());
-    if (ray_log)
-        for (size_t k = 0; k < rays.size(); ++k)
-            if (active[k]) ray_log->push_back({rays[k], true});
-    impl_->occluded16(rays, active, blocked);
 }
 
 bool bvh::occluded(const ray& r) const {

@@ -45,10 +45,6 @@ class bvh {
     void intersect(std::span<const ray> rays, std::span<const bool> active,
                    std::span<std::optional<hit>> hits, bool coherent) const;
 
-    /// Tests up to packet_size shadow rays together (the lanes where `active` is set): each
-    /// lane of `blocked` is what occluded() gives for its ray, and false where inactive.
-    void occluded(std::span<const ray> rays, std::span<const bool> active, std::span<bool> blocked) const;
-
     /// While set on a thread, every query of that thread is appended to `log` (benchmarks only).
     static void log_rays_on_this_thread(std::vector<logged_ray>* log);
     /// Traces rays with plain rtcIntersect1 / rtcOccluded1 and nothing else; returns the number

@@ -11,16 +11,11 @@ namespace iblab {
 
 namespace {
 
-// Light that reaches a path unless its shadow ray is blocked. A bounce's tests are made after
-// its shading, so that the paths of a packet test theirs together.
-struct shadow_test {
-    ray r;
-    vec3 radiance;  // what the path gains, throughput included, when r is unblocked
-};
-
-// Light from the punctual lights, each behind a shadow ray traced at once; the caller
-// multiplies by the path throughput.
-vec3 light_from_punctual_lights(const render_context& ctx, const surface& s, vec3 wo, uint32_t& rays) {
+// Light from the punctual lights and one environment sample, weighted by MIS against BSDF
+// sampling (power heuristic) or, with light_sampling::env, alone; the caller multiplies by the
+// path throughput.
+vec3 direct_light(const render_context& ctx, light_sampling strategy, const surface& s, vec3 wo,
+                  const std::optional<env_sampler::sample_result>& ls, uint32_t& rays) {
     vec3 result;
     for (const punctual_light& light : ctx.s.lights) {
         vec3 wi, intensity = light.intensity;
@@ -40,17 +35,17 @@ vec3 light_from_punctual_lights(const render_context& ctx, const surface& s, vec
         if (std::isfinite(distance)) shadow.tmax = length(light.position - shadow.origin);
         if (!ctx.accel.occluded(shadow)) result += f * intensity;
     }
+    if (ls) {
+        vec3 f = bsdf_eval(s, wo, ls->wi);
+        if (!is_black(f)) {
+            ++rays;
+            float weight =
+                strategy == light_sampling::mis ? power_heuristic(ls->pdf, bsdf_pdf(s, wo, ls->wi)) : 1;
+            if (!ctx.accel.occluded(spawn_ray(s.p, s.ng, ls->wi)))
+                result += f * ls->radiance * (weight / ls->pdf);
+        }
+    }
     return result;
-}
-
-// The environment sample's light, weighted by MIS against BSDF sampling (power heuristic) or,
-// with light_sampling::env, alone, behind its shadow ray; none where the BSDF gives nothing.
-std::optional<shadow_test> env_light(light_sampling strategy, const surface& s, vec3 wo, vec3 throughput,
-                                     const env_sampler::sample_result& ls) {
-    vec3 f = bsdf_eval(s, wo, ls.wi);
-    if (is_black(f)) return std::nullopt;
-    float weight = strategy == light_sampling::mis ? power_heuristic(ls.pdf, bsdf_pdf(s, wo, ls.wi)) : 1;
-    return shadow_test{spawn_ray(s.p, s.ng, ls.wi), throughput * (f * ls.radiance * (weight / ls.pdf))};
 }
 
 // Environment light arriving along a BSDF-sampled direction, MIS-weighted against light
@@ -165,25 +160,7 @@ struct path {
     vec2 u_light;                                     // this bounce's environment light sample
     env_sampler::located beyond;                      // where the ray ends if it escapes
     std::optional<env_sampler::sample_result> light;  // the environment sample, at a non-delta hit
-    // This bounce's shadow tests, made after its shading (add_shadow_test): the light sample's
-    // and, for the direct integrator, the last segment's along the BSDF direction.
-    std::array<shadow_test, 2> shadow_tests;
-    int shadow_test_count = 0;
 };
-
-void add_shadow_test(path& p, const shadow_test& t) {
-    if (is_black(t.radiance)) return;
-    p.shadow_tests[size_t(p.shadow_test_count++)] = t;
-    ++p.result.rays;
-}
-
-// Each of a path's shadow tests on its own, in order.
-void test_shadows(const render_context& ctx, path& p) {
-    for (int k = 0; k < p.shadow_test_count; ++k)
-        if (!ctx.accel.occluded(p.shadow_tests[size_t(k)].r))
-            p.result.radiance += p.shadow_tests[size_t(k)].radiance;
-    p.shadow_test_count = 0;
-}
 
 // The first half of a bounce, before its ray is traced.
 void before_trace(path& p, sampler& beauty) {
@@ -246,11 +223,8 @@ bool after_trace(const render_context& ctx, const trace_options& options, path& 
     }
 
     bool delta = is_delta(mat);
-    if (!delta) {
-        result.radiance += p.throughput * light_from_punctual_lights(ctx, s, wo, result.rays);
-        if (p.light)
-            if (auto t = env_light(options.light, s, wo, p.throughput, *p.light)) add_shadow_test(p, *t);
-    }
+    if (!delta)
+        result.radiance += p.throughput * direct_light(ctx, options.light, s, wo, p.light, result.rays);
     vec2 u_bsdf = beauty.draw2d(sample_dimension::bsdf(p.bounce));
     vec2 u_lobe_roulette = beauty.draw2d(sample_dimension::lobe_and_roulette(p.bounce));
     std::optional<bsdf_sample> bs = bsdf_sample_direction(s, wo, u_bsdf, u_lobe_roulette.x);
@@ -261,9 +235,10 @@ bool after_trace(const render_context& ctx, const trace_options& options, path& 
     if (!delta && options.integrator == integrator_type::direct) {
         // The last segment: light straight from the environment, or nothing.
         if (options.light == light_sampling::env) return false;  // the light sample has counted it
-        add_shadow_test(p,
-                        {spawn_ray(s.p, s.ng, bs->wi),
-                         p.throughput * env_hit(ctx, options.light, ctx.env.locate(bs->wi), false, bs->pdf)});
+        ++result.rays;
+        if (!ctx.accel.occluded(spawn_ray(s.p, s.ng, bs->wi)))
+            result.radiance +=
+                p.throughput * env_hit(ctx, options.light, ctx.env.locate(bs->wi), false, bs->pdf);
         return false;
     }
     p.after_delta = bs->delta;
@@ -291,9 +266,7 @@ sample_result trace_sample(const render_context& ctx, const trace_options& optio
         std::optional<hit> h = ctx.accel.intersect(p.r);
         after_traversal(ctx, p, h);
         sample_env_light(ctx, options, p, h);
-        bool goes_on = after_trace(ctx, options, p, h, beauty, aov);
-        test_shadows(ctx, p);
-        if (!goes_on) break;
+        if (!after_trace(ctx, options, p, h, beauty, aov)) break;
     }
     return p.result;
 }
@@ -330,22 +303,6 @@ void trace_samples(const render_context& ctx, const trace_options& options,
         for (size_t i = 0; i < n; ++i)
             if (active[i])
                 active[i] = after_trace(ctx, options, paths[i], hits[i], *samples[i].beauty, *samples[i].aov);
-        // The bounce's shadow tests, the k-th of every path in one packet: test_shadows' order.
-        for (int k = 0; k < 2; ++k) {
-            std::array<bool, n_max> testing{}, blocked{};
-            bool any = false;
-            for (size_t i = 0; i < n; ++i)
-                if (paths[i].shadow_test_count > k) {
-                    rays[i] = paths[i].shadow_tests[size_t(k)].r;
-                    testing[i] = any = true;
-                }
-            if (!any) break;
-            ctx.accel.occluded(std::span(rays).first(n), std::span(testing).first(n), blocked);
-            for (size_t i = 0; i < n; ++i)
-                if (testing[i] && !blocked[i])
-                    paths[i].result.radiance += paths[i].shadow_tests[size_t(k)].radiance;
-        }
-        for (size_t i = 0; i < n; ++i) paths[i].shadow_test_count = 0;
     }
     for (size_t i = 0; i < n; ++i) results[i] = paths[i].result;
 }
