@@ -1,5 +1,5 @@
 // Starting the load of memory that is read a little later, to overlap its latency with other
-// work (the environment map's sampling tables and the hit triangle's vertices during traversal).
+// work (the environment map's tables and texels, the hit triangle's indices).
 #pragma once
 
 namespace iblab {
