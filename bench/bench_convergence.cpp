@@ -8,7 +8,8 @@
 // The reference is two independent renders of REF_SPP / 2 each (other seeds), cached under the
 // build folder; their mean is the reference, and their difference measures its own noise: the
 // expected relMSE of a test against it is the test's own plus the reference's, relMSE(A, B) / 4,
-// which is subtracted (the "corrected" column; the slope is fitted to it).
+// which is subtracted (the "corrected" column; the slope is fitted to it). Then the same slope
+// over each mesh's pixels alone: which surfaces hold the scene's slope back.
 // Environment: BENCH_CONVERGENCE_SIZE=WxH (default 128x96), BENCH_CONVERGENCE_REF_SPP (8192).
 #include <fmt/core.h>
 
@@ -114,9 +115,11 @@ void run(const bench_scene& b, int ref_spp) {
     fmt::print("{:>6} {:>12} {:>12} {:>10} {:>14} {:>10}\n", "spp", "relMSE", "corrected", "seconds",
                "relMSE x s", "fall x");
     std::vector<double> spps, errors;
+    std::vector<image> renders;
     double previous = 0;
     for (int spp : {16, 64, 256, 1024}) {
         render_result r = render_direct(b.s, accel, spp, 7 + uint64_t(spp), false);
+        renders.push_back(r.beauty);
         double seconds = r.seconds - r.setup_seconds;
         double raw = relmse(r.beauty, reference, reference, mask), corrected = raw - floor;
         fmt::print("{:>6} {:>12.4e} {:>12.4e} {:>10.3f} {:>14.4e} {:>10}\n", spp, raw, corrected, seconds,
@@ -128,6 +131,21 @@ void run(const bench_scene& b, int ref_spp) {
     }
     fmt::print("slope of log relMSE vs log spp: {:.3f} (corrected), goal: steeper than -1.2\n",
                log_log_slope(spps, errors));
+
+    // by mesh (the id layer holds the glTF mesh of each pixel's first hit)
+    fmt::print("{:>16} {:>8} {:>12} {:>12} {:>8}\n", "mesh", "pixels", "relMSE 16", "relMSE 1024", "slope");
+    for (const mesh& m : b.s.meshes) {
+        std::vector<bool> own(mask.size());
+        size_t pixels = 0;
+        for (size_t p = 0; p < own.size(); ++p) pixels += own[p] = ids.data[p] == float(m.gltf_mesh);
+        if (pixels == 0) continue;
+        double own_floor = relmse(a, half_b, reference, own) / 4;
+        std::vector<double> own_errors;
+        for (const image& r : renders)
+            own_errors.push_back(std::max(relmse(r, reference, reference, own) - own_floor, 1e-30));
+        fmt::print("{:>16} {:>8} {:>12.4e} {:>12.4e} {:>8.3f}\n", m.name, pixels, own_errors.front(),
+                   own_errors.back(), log_log_slope(spps, own_errors));
+    }
 }
 
 }  // namespace
