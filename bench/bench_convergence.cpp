@@ -134,7 +134,10 @@ void run(const bench_scene& b, int ref_spp) {
 
     // by mesh (the id layer holds the glTF mesh of each pixel's first hit)
     fmt::print("{:>16} {:>8} {:>12} {:>12} {:>8}\n", "mesh", "pixels", "relMSE 16", "relMSE 1024", "slope");
+    std::vector<int> done;  // a glTF mesh of several primitives is one row
     for (const mesh& m : b.s.meshes) {
+        if (std::find(done.begin(), done.end(), m.gltf_mesh) != done.end()) continue;
+        done.push_back(m.gltf_mesh);
         std::vector<bool> own(mask.size());
         size_t pixels = 0;
         for (size_t p = 0; p < own.size(); ++p) pixels += own[p] = ids.data[p] == float(m.gltf_mesh);
