@@ -4,37 +4,20 @@
 // Goal: the path tracer reaches at least 60% of the bare rate. BENCH_SCENE=CARD benchmarks
 // another scene card instead of scenes/default.json.
 //
-// The same pair again with the scene's lat-long map box-filtered to 64 x 32, whose sampling
-// tables and texels (48 KiB) stay in cache: the difference of the two ratios is what the
-// environment map's memory costs on this machine (the texel lookups and the importance
-// sampling's tables miss the cache for a large map), the rest of the gap is shading.
+// The same pair again with the scene's map reduced to a 64 x 32 lat-long map (convert_envmap,
+// flux-conserving), whose sampling tables and texels (48 KiB) stay in cache: the difference of
+// the two ratios is what the environment map's memory costs on this machine (for a large map the
+// texel lookups and the importance sampling's tables miss the cache); the rest of the gap is
+// shading.
 #include <fmt/core.h>
 
+#include "approx/envconvert.h"
 #include "bench/bench_common.h"
 #include "renderer/render.h"
 
 namespace {
 
 using namespace iblab;
-
-// A lat-long map box-filtered by 2 x 2 texels until it is `width` wide.
-envmap box_filtered(envmap env, int width) {
-    while (env.width > width && env.width % 2 == 0 && env.height % 2 == 0) {
-        std::vector<vec3> half(env.texels.size() / 4);
-        int w = env.width / 2;
-        for (int y = 0; y < env.height / 2; ++y)
-            for (int x = 0; x < w; ++x) {
-                auto at = [&](int dx, int dy) {
-                    return env.texels[size_t((2 * y + dy) * env.width + 2 * x + dx)];
-                };
-                half[size_t(y * w + x)] = (at(0, 0) + at(1, 0) + at(0, 1) + at(1, 1)) * 0.25f;
-            }
-        env.texels = std::move(half);
-        env.width = w;
-        env.height /= 2;
-    }
-    return env;
-}
 
 struct fixture {
     scene s;
@@ -63,16 +46,10 @@ fixture& data() {
     return f;
 }
 
-constexpr int small_map_width = 64;
-
-bool has_latlong_map() {
-    return data().s.env.layout == env_layout::latlong && data().s.env.width > small_map_width;
-}
-
 fixture& small_map_data() {
     static fixture f([] {
         scene s = bench_scene();
-        s.env = box_filtered(std::move(s.env), small_map_width);
+        s.env = convert_envmap(s.env, env_layout::latlong, 64, 32);
         return s;
     }());
     return f;
@@ -100,10 +77,6 @@ void path_tracer_vs_bare_traversal(benchmark::State& state) {
 }
 
 void path_tracer_vs_bare_traversal_small_map(benchmark::State& state) {
-    if (!has_latlong_map()) {
-        state.SkipWithError("the scene's map is not a lat-long map wider than 64 texels");
-        return;
-    }
     measure(state, *(small_map_run = &small_map_data()));
 }
 
@@ -143,7 +116,7 @@ int main(int argc, char** argv) {
         full->rates.print("path tracer", "bare traversal", "; goal: at least 0.60");
     }
     if (small) {
-        fmt::print("with the map box-filtered to {}x{} (its tables in cache):\n", small->s.env.width,
+        fmt::print("with the map reduced to {}x{} (its tables in cache):\n", small->s.env.width,
                    small->s.env.height);
         small->rates.print("path tracer", "bare traversal", "");
     }
