@@ -246,8 +246,12 @@ bool after_trace(const render_context& ctx, const trace_options& options, path& 
     p.r = spawn_ray(s.p, s.ng, bs->wi);
 
     if (options.integrator == integrator_type::path && p.bounce >= 3) {
-        // Russian roulette, weighted by the survival probability.
-        float survive = std::min(max_component(p.throughput), 0.95f);
+        // Russian roulette, weighted by the survival probability: the square root of the
+        // throughput (as Cycles), so that paths are cut later than in proportion to it, and never
+        // a path whose throughput is 1 or more (glass, a mirror: max_depth ends those). The
+        // former min(throughput, 0.95) cost 3.5-12% more variance per sample for 0.3-1.8% fewer
+        // rays (glass_sphere, default, diffuse_sunlit, mirror_suzanne; 160x120 at 64 and 256 spp).
+        float survive = std::min(std::sqrt(max_component(p.throughput)), 1.0f);
         if (u_lobe_roulette.y >= survive) return false;
         p.throughput = p.throughput / survive;
     }

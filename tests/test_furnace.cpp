@@ -111,6 +111,34 @@ TEST(furnace, dispersive_glass_sphere_renders_one) {
     expect_within_noise(r.beauty, layer(r, aov_kind::variance), [](int, int, int) { return 1.0f; });
 }
 
+TEST(furnace, inside_a_lambertian_sphere_lit_from_its_centre) {
+    // A point light of intensity I at the centre of a closed Lambertian sphere of radius R and
+    // albedo rho: every wall point gets E = I / R^2 straight from it, and sees every other wall
+    // point with the same form factor, so the radiance is uniform and L = rho / pi (E + pi L):
+    // L = rho E / (pi (1 - rho)). At rho = 0.8 four fifths of it come from bounce 2 or later,
+    // beyond where Russian roulette starts: a wrong roulette weight would be far outside the
+    // noise. The facets of the 128 x 64 sphere move E and the form factors by about 1e-3.
+    const float rho = 0.8f, radius = 2, intensity = 3;
+    scene s = make_scene({make_sphere({0, 0, 0}, radius, 128, 64, true, 0)}, {testing::lambertian(vec3(rho))},
+                         constant_envmap(vec3(0)), look_at({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 60 * pi / 180),
+                         16, 16);
+    punctual_light lamp;
+    lamp.type = punctual_light::kind::point;
+    lamp.intensity = vec3(intensity);
+    lamp.position = {0, 0, 0};
+    s.lights = {lamp};
+    const double expected = double(rho * (intensity / (radius * radius)) / (pi * (1 - rho)));
+    render_result r = render_scene(s, 64, {aov_kind::variance});
+    EXPECT_EQ(r.nonfinite_samples, 0u);
+    double sum = 0, sum_var = 0;
+    for (size_t i = 0; i < r.beauty.data.size(); ++i) {
+        sum += double(r.beauty.data[i]);
+        sum_var += double(layer(r, aov_kind::variance).data[i]);
+    }
+    double n = double(r.beauty.data.size()), mean = sum / n, se = std::sqrt(sum_var) / n;
+    EXPECT_NEAR(mean, expected, 3 * se + 3e-3 * expected) << "standard error " << se;
+}
+
 TEST(furnace, irradiance_is_pi_everywhere) {
     scene s = make_scene({make_sphere({0, 0, 0}, 1, 48, 24, true, 0)}, {testing::lambertian(vec3(0.5f))},
                          constant_envmap(vec3(1)), sphere_camera(), 16, 16);
