@@ -48,16 +48,15 @@ constexpr float to_unit_float(uint32_t bits) {
 
 /// The sampler's dimensions: which 2D draw of a (pixel, sample index) decides what. Each
 /// bounce owns a fixed block of draws whether it uses them or not, so that no two decisions
-/// share a dimension whatever the path does (a path that meets a dispersive surface, or
-/// escapes, shifts nothing else), and the decisions that matter most get the best-stratified
+/// share a dimension whatever the path does (a path that escapes shifts nothing else; the
+/// three channels a path splits into at a dispersive surface go on with the same draws), and
+/// the decisions that matter most get the best-stratified
 /// draws: the film point, then the first bounces' light and BSDF samples (see sampler).
 ///
 ///   draw 0            camera: the film point in the pixel (film_sample, the first next2d())
-///   draw 1            x: the dispersion channel, chosen once per path at its first dispersive
-///                     surface; y: unused
-///   draw 2 + 3b       bounce b's environment light sample: texel and point in it, one 2D warp
-///   draw 3 + 3b       bounce b's BSDF direction
-///   draw 4 + 3b       x: bounce b's BSDF lobe (reflect or refract); y: its Russian roulette
+///   draw 1 + 3b       bounce b's environment light sample: texel and point in it, one 2D warp
+///   draw 2 + 3b       bounce b's BSDF direction
+///   draw 3 + 3b       x: bounce b's BSDF lobe (reflect or refract); y: its Russian roulette
 ///
 /// The first-hit layers (ao, irradiance, visible_irradiance) draw from a stream of their own
 /// (another seed), so that asking for them leaves the beauty image unchanged:
@@ -67,16 +66,15 @@ constexpr float to_unit_float(uint32_t bits) {
 /// with next2d().
 namespace sample_dimension {
 inline constexpr int film = 0;
-inline constexpr int dispersion_channel = 1;
 inline constexpr int per_bounce = 3;
 constexpr int light(int bounce) {
-    return 2 + per_bounce * bounce;
+    return 1 + per_bounce * bounce;
 }
 constexpr int bsdf(int bounce) {
-    return 3 + per_bounce * bounce;
+    return 2 + per_bounce * bounce;
 }
 constexpr int lobe_and_roulette(int bounce) {
-    return 4 + per_bounce * bounce;
+    return 3 + per_bounce * bounce;
 }
 inline constexpr int aov_cosine = 0, aov_light = 1;
 }  // namespace sample_dimension
@@ -105,12 +103,12 @@ class sampler {
     /// The next draw in turn, from draw 0.
     vec2 next2d() { return draw2d(draw_++); }
 
-    /// Eight bounces' worth of Sobol draws: camera, channel, bounces 0 to 7. Two were too few
+    /// Eight bounces' worth of Sobol draws: camera, bounces 0 to 7. Two were too few
     /// behind glass: a floor seen through a glass ball is met at bounce 2, and hashed draws there
     /// left the ball's pixels 1.5x noisier than Cycles' (bench_cycles, glass_sphere, direct).
     static constexpr int stratified_draws = sample_dimension::light(8);
-    /// What make_batch computes ahead: the draws every camera sample that hits uses (film,
-    /// channel, and bounce 0's light, BSDF and lobe draws).
+    /// What make_batch computes ahead: the draws every camera sample that hits uses (film, and
+    /// bounce 0's light, BSDF and lobe draws).
     static constexpr int precomputed_draws = sample_dimension::lobe_and_roulette(0) + 1;
 
   private:

@@ -22,7 +22,7 @@ using testing::run_iblab;
 using testing::run_result;
 using testing::temp_dir;
 
-render_result furnace_render(const material& m, uint64_t seed) {
+render_result furnace_render(const material& m, uint64_t seed, light_sampling light) {
     // a sphere in a constant environment (the furnace), seen whole
     scene s = testing::make_scene({testing::make_sphere({0, 0, 0}, 1, 48, 24, true, 0)}, {m},
                                   constant_envmap(vec3(1)),
@@ -31,14 +31,15 @@ render_result furnace_render(const material& m, uint64_t seed) {
     render_options o;
     o.spp = 16;
     o.seed = seed;
+    o.light = light;
     o.quiet = true;
     o.aovs = {aov_kind::variance};
     return render(s, accel, o);
 }
 
 // The floor of two renders, and what their variance layers say the average's variance is.
-std::pair<double, double> floor_and_variance_layers(const material& m, float exact) {
-    render_result a = furnace_render(m, 1), b = furnace_render(m, 2);
+std::pair<double, double> floor_and_variance_layers(const material& m, float exact, light_sampling light) {
+    render_result a = furnace_render(m, 1, light), b = furnace_render(m, 2, light);
     image answer(48, 48, 3);
     std::fill(answer.data.begin(), answer.data.end(), exact);
     noise_floor_report f = noise_floor(answer, a.beauty, b.beauty, pixel_mask(48 * 48, 1));
@@ -54,16 +55,19 @@ std::pair<double, double> floor_and_variance_layers(const material& m, float exa
 
 TEST(noise_floor, of_two_furnace_renders_agrees_with_the_variance_layer) {
     // The samples of a pixel are stratified (Owen-scrambled Sobol: the film point, the light and
-    // BSDF samples of the first bounces, the dispersion channel), so the mean of its samples
-    // varies less than independent samples would: the variance layer, which assumes
-    // independence, is an upper bound that the floor stays under. A dispersive glass sphere
-    // renders 1 on average, each sample 3 or 0 per channel by the channel it chose: with the
-    // channel stratified over 16 samples the mean's variance falls to about 6% of the layer's.
-    auto [floor, layers] = floor_and_variance_layers(testing::glass(1.5f, 20), 1);
+    // BSDF samples of the first bounces), so the mean of its samples varies less than
+    // independent samples would: the variance layer, which assumes independence, is an upper
+    // bound that the floor stays under. A Lambertian sphere of albedo rho lit by environment
+    // samples alone renders rho on average, each sample 4 rho cos(theta) or 0 by where its
+    // uniform light sample fell: with that sample stratified over 16 samples the mean's
+    // variance falls well under the layer's.
+    auto [floor, layers] =
+        floor_and_variance_layers(testing::lambertian(vec3(0.5f)), 0.5f, light_sampling::env);
     ASSERT_GT(layers, 1e-3);
     EXPECT_LT(floor, 0.25 * layers) << floor << " vs " << layers;
     EXPECT_GT(floor, 0.01 * layers) << floor << " vs " << layers;
-    auto [lambert_floor, lambert_layers] = floor_and_variance_layers(testing::lambertian(vec3(0.5f)), 0.5f);
+    auto [lambert_floor, lambert_layers] =
+        floor_and_variance_layers(testing::lambertian(vec3(0.5f)), 0.5f, light_sampling::mis);
     ASSERT_GT(lambert_layers, 1e-6);
     EXPECT_LT(lambert_floor, lambert_layers);
     EXPECT_GT(lambert_floor, 0.1 * lambert_layers);

@@ -109,6 +109,11 @@ TEST(furnace, dispersive_glass_sphere_renders_one) {
                          constant_envmap(vec3(1)), sphere_camera(), 16, 16);
     render_result r = render_scene(s, 512, {aov_kind::variance});
     expect_within_noise(r.beauty, layer(r, aov_kind::variance), [](int, int, int) { return 1.0f; });
+    // A path splits into its three channels at the sphere, and each of them sees 1 whatever
+    // its way through (but for the rare one the faceted sphere traps until max_depth): the
+    // variance of a pixel's mean stays under 1e-5. One channel picked at random and weighted
+    // by 3 gives samples of 3 or 0, a variance of 2 per sample: 4e-3 for the mean of 512.
+    for (float v : layer(r, aov_kind::variance).data) ASSERT_LT(v, 1e-5f);
 }
 
 TEST(furnace, inside_a_lambertian_sphere_lit_from_its_centre) {
