@@ -42,6 +42,11 @@ vec3 dielectric_normal(const surface& s, vec3 wo) {
     return n;
 }
 
+float dielectric_reflectance(const surface& s, vec3 wo) {
+    float eta = dot(wo, s.ng) > 0 ? 1 / s.ior : s.ior;
+    return fresnel_dielectric(dot(wo, dielectric_normal(s, wo)), eta);
+}
+
 float ggx_d(vec3 h, float alpha) {
     if (h.z <= 0) return 0;
     float a2 = alpha * alpha, c2 = h.z * h.z;
@@ -136,9 +141,7 @@ std::optional<bsdf_sample> bsdf_sample_direction(const surface& s, vec3 wo, vec2
             bool entering = dot(wo, s.ng) > 0;
             float eta = entering ? 1 / s.ior : s.ior;
             vec3 n = dielectric_normal(s, wo);
-            float cos_i = dot(wo, n);
-            float reflectance = fresnel_dielectric(cos_i, eta);
-            if (u_lobe < reflectance) {
+            if (u_lobe < dielectric_reflectance(s, wo)) {
                 vec3 wi = reflect(wo, n);
                 if (!same_side(wo, wi, s.ng)) return std::nullopt;
                 return bsdf_sample{wi, vec3(1), 0, true};

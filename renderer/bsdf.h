@@ -43,6 +43,9 @@ std::optional<bsdf_sample> bsdf_sample_direction(const surface& s, vec3 wo, vec2
 /// side of the triangle, or the geometric one where that shading normal faces away from wo.
 /// Its dot with wo is the incident cosine; eta is 1 / ior entering (wo on ng's side), else ior.
 vec3 dielectric_normal(const surface& s, vec3 wo);
+/// The exact Fresnel reflectance of a smooth dielectric seen from wo, at dielectric_normal: the
+/// probability with which bsdf_sample_direction reflects (1 under total internal reflection).
+float dielectric_reflectance(const surface& s, vec3 wo);
 
 // GGX (Trowbridge-Reitz) pieces in the local frame (z = normal), exposed for tests and approx.
 float ggx_d(vec3 h, float alpha);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "renderer/bvh.h"
+#include "renderer/fresnel.h"
 #include "renderer/render.h"
 #include "tests/test_scenes.h"
 
@@ -279,6 +280,25 @@ TEST(integrators, direct_follows_mirror_and_glass_chains_exactly) {
                              sphere_camera(), 16, 16);
         render_result r = render_scene(s, 256, {aov_kind::variance}, integrator_type::direct);
         expect_within_noise(r.beauty, layer(r, aov_kind::variance), [](int, int, int) { return 1.0f; });
+    }
+}
+
+TEST(integrators, a_camera_ray_on_glass_carries_both_its_reflection_and_its_refraction) {
+    // A glass half-space seen at 60 degrees under a sky of 1 above a ground of 0.25: the
+    // reflection sees 1 and the refraction, compressed by 1 / 1.5^2 into the glass, sees 0.25,
+    // so the pixel is F + (1 - F) 0.25 / 1.5^2. The camera ray's path splits at the glass, so
+    // every sample is that value: the variance of the mean stays under 1e-6, where reflecting
+    // with probability F would give samples of 1 or 0.11, 1e-3 for the mean of 64.
+    envmap env = constant_envmap(vec3(1), 8, 4);
+    for (size_t i = env.texels.size() / 2; i < env.texels.size(); ++i) env.texels[i] = vec3(0.25f);
+    scene s = make_scene({testing::make_quad({0, 0, 0}, {0, 1, 0}, 20, 0)}, {testing::glass(1.5f)}, env,
+                         look_at({0, 2, 2 * std::sqrt(3.0f)}, {0, 0, 0}, {0, 1, 0}, 0.5f * pi / 180), 16, 16);
+    float reflectance = fresnel_dielectric(0.5f, 1 / 1.5f);
+    float expected = reflectance + (1 - reflectance) * 0.25f / (1.5f * 1.5f);
+    for (integrator_type integrator : {integrator_type::path, integrator_type::direct}) {
+        render_result r = render_scene(s, 64, {aov_kind::variance}, integrator);
+        for (float v : r.beauty.data) ASSERT_NEAR(v, expected, 3e-3f);
+        for (float v : layer(r, aov_kind::variance).data) ASSERT_LT(v, 1e-6f);
     }
 }
 
