@@ -48,10 +48,10 @@ constexpr float to_unit_float(uint32_t bits) {
 
 /// The sampler's dimensions: which 2D draw of a (pixel, sample index) decides what. Each
 /// bounce owns a fixed block of draws whether it uses them or not, so that no two decisions
-/// share a dimension whatever the path does (a path that escapes shifts nothing else; the
-/// three channels a path splits into at a dispersive surface go on with the same draws), and
-/// the decisions that matter most get the best-stratified
-/// draws: the film point, then the first bounces' light and BSDF samples (see sampler).
+/// share a dimension whatever the path does (a path that escapes shifts nothing else; the ways
+/// a path splits into, at its camera ray's dielectric and at its first dispersive surface, go
+/// on with the same draws), and the decisions that matter most get the best-stratified draws:
+/// the film point, then the first bounces' light and BSDF samples (see sampler).
 ///
 ///   draw 0            camera: the film point in the pixel (film_sample, the first next2d())
 ///   draw 1 + 3b       bounce b's environment light sample: texel and point in it, one 2D warp
