@@ -121,9 +121,10 @@ TEST(furnace, inside_a_lambertian_sphere_lit_from_its_centre) {
     // A point light of intensity I at the centre of a closed Lambertian sphere of radius R and
     // albedo rho: every wall point gets E = I / R^2 straight from it, and sees every other wall
     // point with the same form factor, so the radiance is uniform and L = rho / pi (E + pi L):
-    // L = rho E / (pi (1 - rho)). At rho = 0.8 four fifths of it come from bounce 2 or later,
-    // beyond where Russian roulette starts: a wrong roulette weight would be far outside the
-    // noise. The facets of the 128 x 64 sphere move E and the form factors by about 1e-3.
+    // L = rho E / (pi (1 - rho)). At rho = 0.8, rho^4 = 41% of it is gathered at the fifth
+    // surface or later, past the first Russian roulette (at the fourth): a roulette weight of
+    // 1 / sqrt(survival) instead of 1 / survival renders 0.74 for 0.95. The facets of the
+    // 128 x 64 sphere move E and the form factors by about 1e-3.
     const float rho = 0.8f, radius = 2, intensity = 3;
     scene s = make_scene({make_sphere({0, 0, 0}, radius, 128, 64, true, 0)}, {testing::lambertian(vec3(rho))},
                          constant_envmap(vec3(0)), look_at({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 60 * pi / 180),
