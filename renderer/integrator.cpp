@@ -228,6 +228,25 @@ void trace_to_end(const render_context& ctx, const trace_options& options, path&
     }
 }
 
+// A way the path splits into, to be traced to its end on its own: the path's state with none of
+// its results, which add_branch adds to the path's once the branch is done.
+path branch_of(const path& p) {
+    path branch = p;
+    branch.result = sample_result{};
+    return branch;
+}
+void add_branch(path& p, const path& branch) {
+    p.result.radiance += branch.result.radiance;
+    p.result.rays += branch.result.rays;
+}
+
+// The next ray of the path, along the direction its BSDF sampled at s.
+void follow(path& p, const surface& s, const bsdf_sample& bs) {
+    p.after_delta = bs.delta;
+    p.last_pdf = bs.pdf;
+    p.r = spawn_ray(s.p, s.ng, bs.wi);
+}
+
 vec3 channel_mask(int channel) {
     vec3 mask;
     mask[channel] = 1;
@@ -247,16 +266,12 @@ float split_off_reflection(const render_context& ctx, const trace_options& optio
     if (!(reflectance > 0 && reflectance < 1)) return 1;
     std::optional<bsdf_sample> reflected = bsdf_sample_direction(s, wo, {0, 0}, 0);
     if (reflected) {
-        path q = p;
-        q.result = sample_result{};
+        path q = branch_of(p);
         q.throughput *= reflected->weight * reflectance;
-        q.after_delta = true;
-        q.last_pdf = 0;
-        q.r = spawn_ray(s.p, s.ng, reflected->wi);
+        follow(q, s, *reflected);
         ++q.bounce;
         trace_to_end(ctx, options, q, beauty, aov);
-        p.result.radiance += q.result.radiance;
-        p.result.rays += q.result.rays;
+        add_branch(p, q);
     }
     return 1 - reflectance;
 }
@@ -274,13 +289,11 @@ bool scatter(const render_context& ctx, const trace_options& options, path& p, s
             // 0 as p. Picking one channel, weighted by 3, left the dispersive glass of the default
             // scene 5.4x noisier per sample than the same glass without dispersion.
             for (int channel : {1, 2}) {
-                path q = p;
-                q.result = sample_result{};
+                path q = branch_of(p);
                 q.channel = channel;
-                q.throughput = p.throughput * channel_mask(channel);
+                q.throughput *= channel_mask(channel);
                 if (scatter(ctx, options, q, s, mat, beauty, aov)) trace_to_end(ctx, options, q, beauty, aov);
-                result.radiance += q.result.radiance;
-                result.rays += q.result.rays;
+                add_branch(p, q);
             }
             p.channel = 0;
             p.throughput *= channel_mask(0);
@@ -312,9 +325,7 @@ bool scatter(const render_context& ctx, const trace_options& options, path& p, s
                 p.throughput * env_hit(ctx, options.light, ctx.env.locate(bs->wi), false, bs->pdf);
         return false;
     }
-    p.after_delta = bs->delta;
-    p.last_pdf = bs->pdf;
-    p.r = spawn_ray(s.p, s.ng, bs->wi);
+    follow(p, s, *bs);
 
     if (options.integrator == integrator_type::path && p.bounce >= 3) {
         // Russian roulette, weighted by the survival probability: the square root of the
