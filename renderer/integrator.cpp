@@ -304,7 +304,10 @@ bool scatter(const render_context& ctx, const trace_options& options, path& p, s
     bool delta = is_delta(mat);
     if (!delta)
         result.radiance += p.throughput * direct_light(ctx, options.light, s, wo, p.light, result.rays);
-    vec2 u_bsdf = beauty.draw2d(sample_dimension::bsdf(p.bounce));
+    // A glossy lobe seen from the camera turns with the film point: its draw is stratified with it.
+    vec2 u_bsdf = mat.type == material_type::glossy && p.bounce == 0
+                      ? beauty.film_joint_draw2d(sample_dimension::bsdf(0))
+                      : beauty.draw2d(sample_dimension::bsdf(p.bounce));
     vec2 u_lobe_roulette = beauty.draw2d(sample_dimension::lobe_and_roulette(p.bounce));
     float branch_weight = 1;
     if (mat.type == material_type::dielectric && p.bounce == 0) {

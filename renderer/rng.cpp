@@ -26,16 +26,26 @@ uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
     return x;
 }
 
-// Sobol's second dimension (primitive polynomial x + 1): direction numbers v_0 = 2^31,
-// v_i = v_(i-1) ^ (v_(i-1) >> 1). The generator matrix is applied a byte at a time from
-// tables of the XORs of every subset of 8 direction numbers; a second set holds them
-// bit-reversed, the form that Owen scrambling works on.
-struct sobol_dim1_tables {
+// One Sobol dimension from its primitive polynomial of degree s (the bits a of its inner
+// coefficients) and its first direction numbers m_1..m_s (Joe and Kuo 2008, "Constructing Sobol
+// sequences with better two-dimensional projections"): m_k = 2 a_1 m_(k-1) ^ ... ^
+// 2^(s-1) a_(s-1) m_(k-s+1) ^ 2^s m_(k-s) ^ m_(k-s), and v_k = m_k 2^(32-k). The generator matrix
+// is applied a byte at a time from tables of the XORs of every subset of 8 direction numbers; a
+// second set holds them bit-reversed, the form that Owen scrambling works on.
+struct sobol_dimension_tables {
     uint32_t bytes[4][256], reversed[4][256];
-    constexpr sobol_dim1_tables() : bytes{}, reversed{} {
+    constexpr sobol_dimension_tables(int s, uint32_t a, std::array<uint64_t, 3> initial)
+        : bytes{}, reversed{} {
+        uint64_t m[33] = {};
+        for (int k = 1; k <= s; ++k) m[k] = initial[size_t(k - 1)];
+        for (int k = s + 1; k <= 32; ++k) {
+            uint64_t x = m[k - s] ^ (m[k - s] << s);
+            for (int j = 1; j < s; ++j)
+                if ((a >> (s - 1 - j)) & 1) x ^= m[k - j] << j;
+            m[k] = x;
+        }
         uint32_t v[32] = {};
-        v[0] = 1u << 31;
-        for (int i = 1; i < 32; ++i) v[i] = v[i - 1] ^ (v[i - 1] >> 1);
+        for (int k = 1; k <= 32; ++k) v[k - 1] = uint32_t(m[k] << (32 - k));
         for (int b = 0; b < 4; ++b)
             for (uint32_t x = 0; x < 256; ++x) {
                 uint32_t r = 0;
@@ -46,9 +56,13 @@ struct sobol_dim1_tables {
             }
     }
 };
-constexpr sobol_dim1_tables sobol_dim1;
+// Dimension 1 (x + 1) pairs with the identity of dimension 0 into a (0,2)-sequence; dimensions
+// 2 and 3 (Joe and Kuo's d = 3 and 4) carry on the film point's sequence into 4D.
+constexpr sobol_dimension_tables sobol_dim1(1, 0, {1});
+constexpr sobol_dimension_tables sobol_dim2(2, 1, {1, 3});
+constexpr sobol_dimension_tables sobol_dim3(3, 1, {1, 3, 1});
 
-uint32_t apply(const uint32_t (&table)[4][256], uint32_t index) {
+constexpr uint32_t apply(const uint32_t (&table)[4][256], uint32_t index) {
     return table[0][index & 0xff] ^ table[1][(index >> 8) & 0xff] ^ table[2][(index >> 16) & 0xff] ^
            table[3][index >> 24];
 }
@@ -61,12 +75,22 @@ constexpr auto draw_hashes = [] {
 }();
 static_assert(mix64(draw_hashes[1]) == hash(0, 1));
 
+// The hash of stratified draw `draw` of a pixel's stream, hash(pixel_seed, draw): it seeds the
+// draw's shuffle of the sample index (its low half) and its scrambles.
+inline uint64_t draw_hash(uint64_t pixel_seed, int draw) {
+    return mix64(pixel_seed ^ draw_hashes[size_t(draw)]);
+}
+// The sample index as a draw sees it: a nested uniform shuffle of its own, seeded by the draw's hash.
+inline uint32_t shuffled_index(uint32_t reversed_index, uint64_t h) {
+    return reverse_bits(laine_karras_permutation(reversed_index, uint32_t(h)));
+}
+
 // Stratified draw `draw` of a pixel's stream. Owen scrambling of v with seed s is
 // reverse(permute(reverse(v), s)); written out here to skip the reversals that cancel: the
 // index is shuffled, then each coordinate of its Sobol point scrambled.
 inline void scrambled_sobol_draw(uint64_t pixel_seed, uint32_t reversed_index, int draw, vec2& u) {
-    uint64_t h = mix64(pixel_seed ^ draw_hashes[size_t(draw)]);  // hash(pixel_seed, draw)
-    uint32_t index = reverse_bits(laine_karras_permutation(reversed_index, uint32_t(h)));
+    uint64_t h = draw_hash(pixel_seed, draw);
+    uint32_t index = shuffled_index(reversed_index, h);
     uint32_t x = reverse_bits(laine_karras_permutation(index, uint32_t(h >> 32)));
     uint32_t y =
         reverse_bits(laine_karras_permutation(apply(sobol_dim1.reversed, index), uint32_t(mix64(h))));
@@ -87,8 +111,11 @@ __attribute__((target_clones("arch=x86-64-v4", "default"))) void scrambled_sobol
 }  // namespace
 
 vec2 sobol_2d(uint32_t index) {
-    return {float(reverse_bits(index) >> 8) * 0x1p-24f,
-            float(apply(sobol_dim1.bytes, index) >> 8) * 0x1p-24f};
+    return {to_unit_float(reverse_bits(index)), to_unit_float(apply(sobol_dim1.bytes, index))};
+}
+
+vec2 sobol_2d_dimensions_2_3(uint32_t index) {
+    return {to_unit_float(apply(sobol_dim2.bytes, index)), to_unit_float(apply(sobol_dim3.bytes, index))};
 }
 
 sampler::sampler(uint64_t seed, uint64_t pixel, uint32_t sample_index)
@@ -100,6 +127,17 @@ vec2 sampler::scrambled_sobol(int draw) const {
     vec2 u;
     scrambled_sobol_draw(pixel_seed_, reversed_index_, draw, u);
     return u;
+}
+
+vec2 sampler::film_joint_draw2d(int draw) const {
+    IBLAB_CHECK(draw > sample_dimension::film && draw < stratified_draws);
+    // The film point's shuffled index, this draw's own scrambles.
+    uint32_t index = shuffled_index(reversed_index_, draw_hash(pixel_seed_, sample_dimension::film));
+    uint64_t h = draw_hash(pixel_seed_, draw);
+    uint32_t x = reverse_bits(laine_karras_permutation(apply(sobol_dim2.reversed, index), uint32_t(h >> 32)));
+    uint32_t y =
+        reverse_bits(laine_karras_permutation(apply(sobol_dim3.reversed, index), uint32_t(mix64(h))));
+    return {to_unit_float(x), to_unit_float(y)};
 }
 
 vec2 sampler::hashed(int draw) const {

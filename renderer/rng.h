@@ -52,10 +52,14 @@ constexpr float to_unit_float(uint32_t bits) {
 /// a path splits into, at its camera ray's dielectric and at its first dispersive surface, go
 /// on with the same draws), and the decisions that matter most get the best-stratified draws:
 /// the film point, then the first bounces' light and BSDF samples (see sampler).
+/// A glossy lobe seen from the camera turns across the pixel with the film point (the view
+/// direction and the normal under it do), so its reflection is a 4D integral over the film point
+/// and the BSDF draw together: that one BSDF draw is stratified jointly with the film point.
 ///
 ///   draw 0            camera: the film point in the pixel (film_sample, the first next2d())
 ///   draw 1 + 3b       bounce b's environment light sample: texel and point in it, one 2D warp
-///   draw 2 + 3b       bounce b's BSDF direction
+///   draw 2 + 3b       bounce b's BSDF direction; at bounce 0 on a glossy surface it is
+///                     film_joint_draw2d instead: the film point's sequence, dimensions 2 and 3
 ///   draw 3 + 3b       x: bounce b's BSDF lobe (reflect or refract); y: its Russian roulette
 ///
 /// The first-hit layers (ao, irradiance, visible_irradiance) draw from a stream of their own
@@ -100,6 +104,13 @@ class sampler {
         if (draw < precomputed_) return stratified_[size_t(draw)];
         return draw < stratified_draws ? scrambled_sobol(draw) : hashed(draw);
     }
+    /// Draw number `draw` as dimensions 2 and 3 of the film point's own Owen-scrambled Sobol
+    /// sequence (the film's index shuffle, scrambles of its own), so that with the film point
+    /// (draw 0) it is one 4D point: the first 2^m samples are a (t,m,4)-net with t <= 3 for every
+    /// m <= 12. Its own 2D projection has t <= 2 there, where draw2d's is a (0,2)-sequence: better
+    /// where the integrand couples the two draws, worse where it does not (on Lambertian surfaces
+    /// 4-12% more variance was measured, so only glossy ones use it).
+    vec2 film_joint_draw2d(int draw) const;
     /// The next draw in turn, from draw 0.
     vec2 next2d() { return draw2d(draw_++); }
 
@@ -125,5 +136,8 @@ class sampler {
 
 /// The 2D Sobol point of an index, before scrambling (dimensions 0 and 1).
 vec2 sobol_2d(uint32_t index);
+/// Dimensions 2 and 3 of the Sobol point of an index, before scrambling (Joe and Kuo's
+/// direction numbers, their d = 3 and 4).
+vec2 sobol_2d_dimensions_2_3(uint32_t index);
 
 }  // namespace iblab

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <functional>
+#include <vector>
 
 #include "renderer/bvh.h"
 #include "renderer/render.h"
@@ -124,6 +126,73 @@ TEST(sampler, first_draws_of_a_pixel_are_a_0_2_net) {
                 for (int c : count) ASSERT_EQ(c, 1) << "draw " << draw << ", m " << m << ", kx " << kx;
             }
         }
+}
+
+TEST(sampler, sobol_dimensions_2_and_3_are_joe_and_kuos) {
+    // By hand from d = 3 (x^2 + x + 1; m = 1, 3) and d = 4 (x^3 + x + 1; m = 1, 3, 1): the
+    // recurrence gives m_3 = 3 and m_4 = 9 for d = 3, and m_4 = 5 for d = 4.
+    const vec2 expected[] = {{0, 0}, {0.5f, 0.5f}, {0.75f, 0.75f}, {0.25f, 0.25f}, {0.375f, 0.125f}};
+    for (uint32_t i = 0; i < 5; ++i) {
+        EXPECT_EQ(sobol_2d_dimensions_2_3(i).x, expected[i].x) << i;
+        EXPECT_EQ(sobol_2d_dimensions_2_3(i).y, expected[i].y) << i;
+    }
+    EXPECT_EQ(sobol_2d_dimensions_2_3(8).x, 0.5625f);
+    EXPECT_EQ(sobol_2d_dimensions_2_3(8).y, 0.3125f);
+}
+
+// Whether every elementary interval of volume 2^(t - m) over the points' coordinates holds 2^t
+// of the 2^m points: a (t,m,s)-net.
+bool is_net(const std::vector<std::vector<float>>& points, int m, int t) {
+    size_t dims = points[0].size();
+    int k = m - t;
+    std::vector<int> digits(dims, 0);  // how many binary digits of each coordinate the cell fixes
+    std::function<bool(size_t, int)> each_split = [&](size_t d, int left) {
+        if (d + 1 == dims) {
+            digits[d] = left;
+            std::vector<int> count(size_t(1) << k, 0);
+            for (const auto& p : points) {
+                size_t cell = 0;
+                for (size_t c = 0; c < dims; ++c)
+                    cell = (cell << digits[c]) | size_t(p[c] * float(1 << digits[c]));
+                ++count[cell];
+            }
+            for (int c : count)
+                if (c != 1 << t) return false;
+            return true;
+        }
+        for (int n = 0; n <= left; ++n) {
+            digits[d] = n;
+            if (!each_split(d + 1, left - n)) return false;
+        }
+        return true;
+    };
+    return each_split(0, k);
+}
+
+std::vector<std::vector<float>> film_and_draw(int m, vec2 (*draw)(const sampler&)) {
+    std::vector<std::vector<float>> points;
+    for (uint32_t i = 0; i < (1u << m); ++i) {
+        sampler s(11, 1234, i);
+        vec2 film = s.draw2d(sample_dimension::film), u = draw(s);
+        points.push_back({film.x, film.y, u.x, u.y});
+    }
+    return points;
+}
+
+TEST(sampler, the_film_joint_draw_and_the_film_point_are_one_4d_net) {
+    auto joint = [](const sampler& s) { return s.film_joint_draw2d(sample_dimension::bsdf(0)); };
+    auto padded = [](const sampler& s) { return s.draw2d(sample_dimension::bsdf(0)); };
+    for (int m = 3; m <= 10; ++m) {
+        std::vector<std::vector<float>> points = film_and_draw(m, joint);
+        EXPECT_TRUE(is_net(points, m, 3)) << "m " << m;
+        std::vector<std::vector<float>> own;
+        for (const auto& p : points) own.push_back({p[2], p[3]});
+        EXPECT_TRUE(is_net(own, m, 2)) << "m " << m;
+    }
+    // The test can tell: t = 3 is tight at m = 8, and the padded draw, independent of the film
+    // point, makes no 4D net.
+    EXPECT_FALSE(is_net(film_and_draw(8, joint), 8, 2));
+    EXPECT_FALSE(is_net(film_and_draw(8, padded), 8, 3));
 }
 
 TEST(sampler, a_batch_gives_the_constructors_streams) {
