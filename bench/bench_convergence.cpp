@@ -1,7 +1,8 @@
 // How fast the `direct` integrator's error falls with the sample count (issue 13.3): direct
 // lighting of the default scene and of a diffuse scene under a sun (the default scene's meshes,
 // every material Lambertian, under scenes/env/sunset.exr, whose sun is about 6.5e3), relMSE over
-// object pixels at 16, 64, 256 and 1024 spp against the project's own long reference, the fitted
+// object pixels at 16, 64, 256 and 1024 spp (each the mean of 2048 / spp renders of their own seeds)
+// against the project's own long reference, the fitted
 // slope of log relMSE against log spp (-1 for independent samples; goal: steeper than -1.2), and
 // relMSE x seconds (lower is more efficient).
 //
@@ -25,6 +26,7 @@ namespace {
 using namespace iblab;
 
 constexpr double relmse_epsilon = 0.01;  // compare's: mean (t - r)^2 / (r^2 + 0.01)
+constexpr int samples_per_level = 2048;  // each level: 2048 / spp renders of spp samples
 
 struct bench_scene {
     std::string name;
@@ -112,43 +114,65 @@ void run(const bench_scene& b, int ref_spp) {
 
     fmt::print("\n{}: direct, {}x{}, {} object pixels, reference {} spp (its own relMSE {:.3e})\n", b.name,
                b.s.film.width, b.s.film.height, objects, ref_spp, floor);
-    fmt::print("{:>6} {:>12} {:>12} {:>10} {:>14} {:>10}\n", "spp", "relMSE", "corrected", "seconds",
-               "relMSE x s", "fall x");
+    // The meshes' own pixels (the id layer holds the glTF mesh of each pixel's first hit); a glTF
+    // mesh of several primitives is one row.
+    struct mesh_pixels {
+        std::string name;
+        std::vector<bool> mask;
+        size_t pixels = 0;
+        double floor = 0;
+        std::vector<double> errors;  // per level
+    };
+    std::vector<mesh_pixels> meshes;
+    std::vector<int> done;
+    for (const mesh& m : b.s.meshes) {
+        if (std::find(done.begin(), done.end(), m.gltf_mesh) != done.end()) continue;
+        done.push_back(m.gltf_mesh);
+        mesh_pixels own{m.name, std::vector<bool>(mask.size()), 0, 0, {}};
+        for (size_t p = 0; p < own.mask.size(); ++p)
+            own.pixels += own.mask[p] = ids.data[p] == float(m.gltf_mesh);
+        if (own.pixels == 0) continue;
+        own.floor = relmse(a, half_b, reference, own.mask) / 4;
+        meshes.push_back(std::move(own));
+    }
+
+    fmt::print("{:>6} {:>8} {:>12} {:>12} {:>10} {:>14} {:>10}\n", "spp", "renders", "relMSE", "corrected",
+               "seconds", "relMSE x s", "fall x");
     std::vector<double> spps, errors;
-    std::vector<image> renders;
     double previous = 0;
     for (int spp : {16, 64, 256, 1024}) {
-        render_result r = render_direct(b.s, accel, spp, 7 + uint64_t(spp), false);
-        renders.push_back(r.beauty);
-        double seconds = r.seconds - r.setup_seconds;
-        double raw = relmse(r.beauty, reference, reference, mask), corrected = raw - floor;
-        fmt::print("{:>6} {:>12.4e} {:>12.4e} {:>10.3f} {:>14.4e} {:>10}\n", spp, raw, corrected, seconds,
-                   corrected * seconds, previous > 0 ? fmt::format("{:.2f}", previous / corrected) : "");
+        // Every level averages the relMSE of 2048 / spp independent renders: the
+        // same cost, and so about the same noise, at each level. One render per level let a
+        // small glossy mesh's luck move the scene's slope by 0.05.
+        int renders = samples_per_level / spp;
+        double raw = 0, seconds = 0;
+        std::vector<double> own_raw(meshes.size(), 0);
+        for (int k = 0; k < renders; ++k) {
+            render_result r = render_direct(b.s, accel, spp, 7 + uint64_t(spp) + 7919 * uint64_t(k), false);
+            seconds += r.seconds - r.setup_seconds;
+            raw += relmse(r.beauty, reference, reference, mask);
+            for (size_t m = 0; m < meshes.size(); ++m)
+                own_raw[m] += relmse(r.beauty, reference, reference, meshes[m].mask);
+        }
+        raw /= renders, seconds /= renders;
+        double corrected = raw - floor;
+        fmt::print("{:>6} {:>8} {:>12.4e} {:>12.4e} {:>10.3f} {:>14.4e} {:>10}\n", spp, renders, raw,
+                   corrected, seconds, corrected * seconds,
+                   previous > 0 ? fmt::format("{:.2f}", previous / corrected) : "");
         std::fflush(stdout);
         previous = corrected;
         spps.push_back(spp);
         errors.push_back(std::max(corrected, 1e-30));
+        for (size_t m = 0; m < meshes.size(); ++m)
+            meshes[m].errors.push_back(std::max(own_raw[m] / renders - meshes[m].floor, 1e-30));
     }
     fmt::print("slope of log relMSE vs log spp: {:.3f} (corrected), goal: steeper than -1.2\n",
                log_log_slope(spps, errors));
 
-    // by mesh (the id layer holds the glTF mesh of each pixel's first hit)
     fmt::print("{:>16} {:>8} {:>12} {:>12} {:>8}\n", "mesh", "pixels", "relMSE 16", "relMSE 1024", "slope");
-    std::vector<int> done;  // a glTF mesh of several primitives is one row
-    for (const mesh& m : b.s.meshes) {
-        if (std::find(done.begin(), done.end(), m.gltf_mesh) != done.end()) continue;
-        done.push_back(m.gltf_mesh);
-        std::vector<bool> own(mask.size());
-        size_t pixels = 0;
-        for (size_t p = 0; p < own.size(); ++p) pixels += own[p] = ids.data[p] == float(m.gltf_mesh);
-        if (pixels == 0) continue;
-        double own_floor = relmse(a, half_b, reference, own) / 4;
-        std::vector<double> own_errors;
-        for (const image& r : renders)
-            own_errors.push_back(std::max(relmse(r, reference, reference, own) - own_floor, 1e-30));
-        fmt::print("{:>16} {:>8} {:>12.4e} {:>12.4e} {:>8.3f}\n", m.name, pixels, own_errors.front(),
-                   own_errors.back(), log_log_slope(spps, own_errors));
-    }
+    for (const mesh_pixels& m : meshes)
+        fmt::print("{:>16} {:>8} {:>12.4e} {:>12.4e} {:>8.3f}\n", m.name, m.pixels, m.errors.front(),
+                   m.errors.back(), log_log_slope(spps, m.errors));
 }
 
 }  // namespace
