@@ -154,6 +154,8 @@ struct path {
     vec3 throughput{1};
     ray r;
     bool after_delta = true;  // the camera counts as a delta vertex
+    // Every vertex so far delta: the camera sees the next hit, directly or in mirrors and glass.
+    bool seen_from_camera = true;
     float last_pdf = 0;
     int channel = -1;  // the channel it carries, once split at a dispersive surface
     int bounce = 0;
@@ -164,7 +166,12 @@ struct path {
 
 // The first half of a bounce, before its ray is traced.
 void before_trace(path& p, sampler& beauty) {
-    p.u_light = beauty.draw2d(sample_dimension::light(p.bounce));
+    // A surface seen in mirrors or glass: its light sample is stratified with the film point
+    // (rng.h says why and where else).
+    int draw = sample_dimension::light(p.bounce);
+    p.u_light = p.bounce > 0 && p.seen_from_camera && draw < sampler::stratified_draws
+                    ? beauty.film_joint_draw2d(draw)
+                    : beauty.draw2d(draw);
     ++p.result.rays;
 }
 
@@ -243,6 +250,7 @@ void add_branch(path& p, const path& branch) {
 // The next ray of the path, along the direction its BSDF sampled at s.
 void follow(path& p, const surface& s, const bsdf_sample& bs) {
     p.after_delta = bs.delta;
+    p.seen_from_camera = p.seen_from_camera && bs.delta;
     p.last_pdf = bs.pdf;
     p.r = spawn_ray(s.p, s.ng, bs.wi);
 }
@@ -304,7 +312,8 @@ bool scatter(const render_context& ctx, const trace_options& options, path& p, s
     bool delta = is_delta(mat);
     if (!delta)
         result.radiance += p.throughput * direct_light(ctx, options.light, s, wo, p.light, result.rays);
-    // A glossy lobe seen from the camera turns with the film point: its draw is stratified with it.
+    // A glossy lobe seen from the camera turns with the film point: its draw is stratified with
+    // it (rng.h).
     vec2 u_bsdf = mat.type == material_type::glossy && p.bounce == 0
                       ? beauty.film_joint_draw2d(sample_dimension::bsdf(0))
                       : beauty.draw2d(sample_dimension::bsdf(p.bounce));

@@ -52,14 +52,21 @@ constexpr float to_unit_float(uint32_t bits) {
 /// a path splits into, at its camera ray's dielectric and at its first dispersive surface, go
 /// on with the same draws), and the decisions that matter most get the best-stratified draws:
 /// the film point, then the first bounces' light and BSDF samples (see sampler).
-/// A glossy lobe seen from the camera turns across the pixel with the film point (the view
-/// direction and the normal under it do), so its reflection is a 4D integral over the film point
-/// and the BSDF draw together: that one BSDF draw is stratified jointly with the film point.
+/// Two draws are stratified jointly with the film point (film_joint_draw2d), where the integrand
+/// couples them with it: a glossy lobe seen from the camera turns across the pixel with the film
+/// point (the view direction and the normal under it do), and a surface seen in a curved mirror
+/// or through glass gathers the pixel's footprint magnified, shadow edges and all. Measured,
+/// variance per sample at 64 / 256 / 1024 spp: the default scene's rough gold -9% / -4% / -15%,
+/// its mirror sphere -13% / -13% / -16%, its glass -6% / -7% / -14%; the film-joint light draw on
+/// surfaces seen directly helped diffuse_sunlit at 64 spp and hurt it at 256 (-7%, +12%): not
+/// used there. At most one draw of a bounce is film-joint: two would share dimensions 2 and 3.
 ///
 ///   draw 0            camera: the film point in the pixel (film_sample, the first next2d())
-///   draw 1 + 3b       bounce b's environment light sample: texel and point in it, one 2D warp
-///   draw 2 + 3b       bounce b's BSDF direction; at bounce 0 on a glossy surface it is
-///                     film_joint_draw2d instead: the film point's sequence, dimensions 2 and 3
+///   draw 1 + 3b       bounce b's environment light sample: texel and point in it, one 2D warp;
+///                     film_joint_draw2d where the camera sees the surface in mirrors or glass
+///                     (b > 0, every vertex before it delta)
+///   draw 2 + 3b       bounce b's BSDF direction; film_joint_draw2d at bounce 0 on a glossy
+///                     surface
 ///   draw 3 + 3b       x: bounce b's BSDF lobe (reflect or refract); y: its Russian roulette
 ///
 /// The first-hit layers (ao, irradiance, visible_irradiance) draw from a stream of their own
