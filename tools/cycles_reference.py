@@ -26,12 +26,13 @@ means is set here from the glTF JSON and the card, so that Cycles renders the co
   clamping, no glossy filter, caustics on, 64 bounces of every kind, no shadow terminator
   offsets, view transform Standard. The output is a float32 linear OpenEXR (R, G, B).
 
---direct renders iblab's `direct` integrator: no diffuse bounces (a diffuse point gets light
-straight from the environment, by light and BSDF sampling with MIS, and the path ends at the next
-surface), mirror and glass chains followed as before. This matches iblab's `direct` on scenes whose
-glossy surfaces are mirrors: Cycles counts a rough glossy bounce as a glossy one (iblab's direct
-stops there, Cycles does not unless --glossy-bounces 0). --diffuse-bounces, --glossy-bounces and
---transmission-bounces set each limit (64 by default).
+--direct renders iblab's `direct` integrator: a diffuse or rough glossy point gets light straight
+from the environment, by light and BSDF sampling with MIS, and the path ends at the next surface;
+mirror and glass chains are followed as before. Diffuse bounces are set to 0 for it. A rough glossy
+bounce is a glossy one to Cycles, like a mirror's, so no bounce limit can end the one and not the
+other: every material instead turns black, with no BSDF, for a ray that comes from a glossy
+bounce that is not singular (Light Path: Is Glossy Ray and not Is Singular Ray). --diffuse-bounces,
+--glossy-bounces and --transmission-bounces set each limit (64 by default).
 
 --stats FILE writes a JSON of what the render measured: render_seconds (the wall time of Cycles'
 render call: scene sync, BVH, the world's importance map, every sample; not Blender's start-up,
@@ -234,8 +235,10 @@ def gltf_material(doc, index):
     return "lambertian", color, 1.0, ior
 
 
-def replace_material(mat, kind, color, roughness, ior):
-    """Rebuild mat's node tree output from one Cycles BSDF, keeping the importer's base colour chain."""
+def replace_material(mat, kind, color, roughness, ior, direct):
+    """Rebuild mat's node tree output from one Cycles BSDF, keeping the importer's base colour chain.
+
+    direct: the surface ends a path that comes from a rough glossy bounce (see --direct)."""
     tree = mat.node_tree
     principled = next((n for n in tree.nodes if n.type == "BSDF_PRINCIPLED"), None)
     color_source = None
@@ -260,7 +263,25 @@ def replace_material(mat, kind, color, roughness, ior):
     bsdf.inputs["Color"].default_value = list(color) + [1.0]
     if color_source is not None:
         tree.links.new(color_source, bsdf.inputs["Color"])
-    tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
+    if not direct:
+        tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
+        return
+    light_path = tree.nodes.new("ShaderNodeLightPath")
+    not_singular = tree.nodes.new("ShaderNodeMath")
+    not_singular.operation = "SUBTRACT"
+    not_singular.inputs[0].default_value = 1.0
+    tree.links.new(light_path.outputs["Is Singular Ray"], not_singular.inputs[1])
+    after_rough_glossy = tree.nodes.new("ShaderNodeMath")
+    after_rough_glossy.operation = "MULTIPLY"
+    tree.links.new(light_path.outputs["Is Glossy Ray"], after_rough_glossy.inputs[0])
+    tree.links.new(not_singular.outputs["Value"], after_rough_glossy.inputs[1])
+    black = tree.nodes.new("ShaderNodeEmission")
+    black.inputs["Strength"].default_value = 0.0
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(after_rough_glossy.outputs["Value"], mix.inputs["Fac"])
+    tree.links.new(bsdf.outputs["BSDF"], mix.inputs[1])
+    tree.links.new(black.outputs["Emission"], mix.inputs[2])
+    tree.links.new(mix.outputs["Shader"], out.inputs["Surface"])
 
 
 def setup_world(env):
@@ -392,7 +413,7 @@ def main():
                 kind, color, roughness, ior = "lambertian", [0.8, 0.8, 0.8], 1.0, 1.5
             else:
                 kind, color, roughness, ior = gltf_material(doc, int(tag))
-            replace_material(mat, kind, color, roughness, ior)
+            replace_material(mat, kind, color, roughness, ior, args.direct)
             print("material %s: %s colour %s roughness %g ior %g" % (tag, kind, color, roughness, ior))
 
         node_names = [n.get("name") for n in doc.get("nodes", [])]
