@@ -1,7 +1,8 @@
 // iblab against Blender Cycles (issue 13.5): the same scene, film, spp and machine, both renderers'
 // wall times and their relMSE over object pixels against iblab's own long reference, and the
-// efficiency 1 / (relMSE x seconds), for `path` and for `direct` (Cycles with no diffuse bounces,
-// tools/cycles_reference.py --direct). Goal: iblab at least 2x Cycles' efficiency.
+// efficiency 1 / (relMSE x seconds), for `path` and for `direct` (tools/cycles_reference.py
+// --direct: no diffuse bounces, and a path from a rough glossy bounce ends at the next surface).
+// Goal: iblab at least 2x Cycles' efficiency.
 //
 // Per scene and integrator:
 // - the reference: two iblab renders of REF_SPP / 2 each (seeds 1001, 1002), cached under the build
@@ -24,7 +25,8 @@
 // Without Blender (BLENDER=PATH, or `blender` on PATH) it says so in one line and exits 0.
 // Environment: BENCH_CYCLES_SIZE=WxH (160x120), BENCH_CYCLES_REF_SPP (4096),
 // BENCH_CYCLES_CHECK_SPP (1024), BENCH_CYCLES_REPS (3), BENCH_CYCLES_SCENES (comma-separated
-// cards; default: scenes/diffuse_sunlit.json, glass_sphere.json, mirror_suzanne.json).
+// cards; default: scenes/diffuse_sunlit.json, glass_sphere.json, mirror_suzanne.json and
+// glossy_metal.json: diffuse under a sun, glass, a mirror, and rough metal).
 #include <fmt/core.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -343,7 +345,8 @@ int main() {
     for (std::string card; std::getline(cards, card, ',');)
         if (!card.empty()) set.cards.push_back(card);
     if (set.cards.empty())
-        for (const char* card : {"diffuse_sunlit.json", "glass_sphere.json", "mirror_suzanne.json"})
+        for (const char* card :
+             {"diffuse_sunlit.json", "glass_sphere.json", "mirror_suzanne.json", "glossy_metal.json"})
             set.cards.push_back(std::string(IBLAB_SCENES) + "/" + card);
     fmt::print(
         "bench_cycles on {} ({} threads), {} Cycles on the CPU, reference 2 x {} spp, Cycles' check "
