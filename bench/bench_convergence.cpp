@@ -1,10 +1,10 @@
 // How fast the `direct` integrator's error falls with the sample count (issue 13.3): direct
 // lighting of the default scene and of a diffuse scene under a sun (the default scene's meshes,
 // every material Lambertian, under scenes/env/sunset.exr, whose sun is about 6.5e3), relMSE over
-// object pixels at 16, 64, 256 and 1024 spp (each the mean of 2048 / spp renders of their own seeds)
-// against the project's own long reference, the fitted
-// slope of log relMSE against log spp (-1 for independent samples; goal: steeper than -1.2), and
-// relMSE x seconds (lower is more efficient).
+// object pixels at 16, 64, 256 and 1024 spp (each the mean of 2048 / spp renders of their own
+// seeds) against the project's own long reference, the fitted slope of log relMSE against log spp
+// (-1 for independent samples; goal: steeper than -1.2), and relMSE x seconds (lower is more
+// efficient).
 //
 // The reference is two independent renders of REF_SPP / 2 each (other seeds), cached under the
 // build folder; their mean is the reference, and their difference measures its own noise: the
@@ -141,9 +141,9 @@ void run(const bench_scene& b, int ref_spp) {
     std::vector<double> spps, errors;
     double previous = 0;
     for (int spp : {16, 64, 256, 1024}) {
-        // Every level averages the relMSE of 2048 / spp independent renders: the
-        // same cost, and so about the same noise, at each level. One render per level let a
-        // small glossy mesh's luck move the scene's slope by 0.05.
+        // Every level averages the relMSE of 2048 / spp independent renders: the same cost, and
+        // about the same noise, at each level. With one render per level, the rough gold's
+        // relMSE at 16 spp differed 1.6x between two samplers that 8 seeds each put 6% apart.
         int renders = samples_per_level / spp;
         double raw = 0, seconds = 0;
         std::vector<double> own_raw(meshes.size(), 0);

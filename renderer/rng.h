@@ -59,7 +59,9 @@ constexpr float to_unit_float(uint32_t bits) {
 /// variance per sample at 64 / 256 / 1024 spp: the default scene's rough gold -9% / -4% / -15%,
 /// its mirror sphere -13% / -13% / -16%, its glass -6% / -7% / -14%; the film-joint light draw on
 /// surfaces seen directly helped diffuse_sunlit at 64 spp and hurt it at 256 (-7%, +12%): not
-/// used there. At most one draw of a bounce is film-joint: two would share dimensions 2 and 3.
+/// used there. A path uses at most one film-joint draw (the light draws of the delta vertices
+/// before it go unused): two would be the same dimensions scrambled apart, and correlate. Taking
+/// a glass vertex's unused one for its lobe choice made the mirror sphere 7x noisier at 256 spp.
 ///
 ///   draw 0            camera: the film point in the pixel (film_sample, the first next2d())
 ///   draw 1 + 3b       bounce b's environment light sample: texel and point in it, one 2D warp;
@@ -115,8 +117,7 @@ class sampler {
     /// sequence (the film's index shuffle, scrambles of its own), so that with the film point
     /// (draw 0) it is one 4D point: the first 2^m samples are a (t,m,4)-net with t <= 3 for every
     /// m <= 12. Its own 2D projection has t <= 2 there, where draw2d's is a (0,2)-sequence: better
-    /// where the integrand couples the two draws, worse where it does not (on Lambertian surfaces
-    /// 4-12% more variance was measured, so only glossy ones use it).
+    /// where the integrand couples the two draws, worse where it does not.
     vec2 film_joint_draw2d(int draw) const;
     /// The next draw in turn, from draw 0.
     vec2 next2d() { return draw2d(draw_++); }
