@@ -42,9 +42,25 @@ vec3 dielectric_normal(const surface& s, vec3 wo) {
     return n;
 }
 
-float dielectric_reflectance(const surface& s, vec3 wo) {
+namespace {
+
+// A smooth dielectric as wo sees it: the normal on wo's side (dielectric_normal), the relative
+// IOR eta (1 / ior entering, else ior) and the Fresnel reflectance there.
+struct dielectric_side {
+    vec3 n;
+    float eta;
+    float reflectance;
+};
+dielectric_side dielectric_side_seen_from(const surface& s, vec3 wo) {
     float eta = dot(wo, s.ng) > 0 ? 1 / s.ior : s.ior;
-    return fresnel_dielectric(dot(wo, dielectric_normal(s, wo)), eta);
+    vec3 n = dielectric_normal(s, wo);
+    return {n, eta, fresnel_dielectric(dot(wo, n), eta)};
+}
+
+}  // namespace
+
+float dielectric_reflectance(const surface& s, vec3 wo) {
+    return dielectric_side_seen_from(s, wo).reflectance;
 }
 
 float ggx_d(vec3 h, float alpha) {
@@ -138,10 +154,8 @@ std::optional<bsdf_sample> bsdf_sample_direction(const surface& s, vec3 wo, vec2
             return bsdf_sample{wi, s.base_color, 0, true};
         }
         case material_type::dielectric: {
-            bool entering = dot(wo, s.ng) > 0;
-            float eta = entering ? 1 / s.ior : s.ior;
-            vec3 n = dielectric_normal(s, wo);
-            if (u_lobe < dielectric_reflectance(s, wo)) {
+            auto [n, eta, reflectance] = dielectric_side_seen_from(s, wo);
+            if (u_lobe < reflectance) {
                 vec3 wi = reflect(wo, n);
                 if (!same_side(wo, wi, s.ng)) return std::nullopt;
                 return bsdf_sample{wi, vec3(1), 0, true};
