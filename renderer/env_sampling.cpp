@@ -19,8 +19,9 @@ std::vector<double> texel_weights(const envmap& env) {
 }  // namespace
 
 env_sampler::env_sampler(const envmap& env) : env_(&env), table_(texel_weights(env), env.width) {
-    texels_.resize(size_t(env.texel_count()));
-    for (size_t i = 0; i < texels_.size(); ++i) texels_[i] = {env.texels[i], table_.probability(int(i))};
+    texels_.resize(table_.order_count());  // padding included
+    for (int i = 0; i < env.texel_count(); ++i)
+        texels_[table_.walk_order(i)] = {env.texels[size_t(i)], table_.probability(i)};
     if (env.layout == env_layout::latlong) {
         for (int row = 0; row < env.height; ++row)
             row_solid_angle_.push_back(float(texel_solid_angle(env, row * env.width)));
@@ -58,12 +59,22 @@ float env_sampler::jacobian(int texel, vec3 map_dir) const {
     return texel_jacobian(*env_, texel, map_dir);
 }
 
-std::optional<env_sampler::sample_result> env_sampler::sample(vec2 u) const {
+env_sampler::begun_sample env_sampler::begin_sample(vec2 u) const {
+    begun_sample begun{u, table_.begin_sample(u)};
+    // the texels of the block the last line halves: side by side in walk order
+    const texel_entry* block = &texels_[table_.block_order(begun.walk)];
+    size_t bytes = table_.block_cells() * sizeof(texel_entry);
+    for (size_t offset = 0; offset < bytes; offset += 64)
+        prefetch(reinterpret_cast<const char*>(block) + offset);
+    return begun;
+}
+
+std::optional<env_sampler::sample_result> env_sampler::finish_sample(const begun_sample& begun) const {
     if (empty()) return std::nullopt;
-    grid_distribution::sample_result picked = table_.sample(u);
+    grid_distribution::sample_result picked = table_.finish_sample(begun.walk, begun.u);
     int texel = picked.index;
     vec2 u_point = picked.u_cell;
-    const texel_entry& e = texels_[size_t(texel)];
+    const texel_entry& e = texels_[picked.order];
     if (!(e.probability > 0)) return std::nullopt;
     // The direction must look up its own texel, through the same rotation and mapping as
     // lookup(): a point within round-off of the texel's edge (about 5e-5 of the samples of a
@@ -103,12 +114,12 @@ env_sampler::lookup_result env_sampler::lookup(vec3 world_dir) const {
 env_sampler::located env_sampler::locate(vec3 world_dir) const {
     vec3 map_dir = map_from_world(*env_, world_dir);
     int texel = texel_index(*env_, map_dir);
-    prefetch(&texels_[size_t(texel)]);
+    prefetch(&texels_[table_.walk_order(texel)]);
     return {texel, map_dir};
 }
 
 env_sampler::lookup_result env_sampler::lookup(const located& where) const {
-    const texel_entry& e = texels_[size_t(where.texel)];
+    const texel_entry& e = texels_[table_.walk_order(where.texel)];
     return {e.radiance, e.probability > 0 ? e.probability / jacobian(where.texel, where.map_dir) : 0};
 }
 

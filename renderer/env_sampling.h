@@ -1,7 +1,7 @@
 // Importance sampling of an environment map: a piecewise-constant distribution over texels,
-// each weighted by its radiance times its exact solid angle, drawn by a continuous warp of the
-// unit square (marginal and conditional inverse CDFs over the texel grid) that keeps the
-// sampler's stratification. The pdf of a direction is the texel's probability over the texel's
+// each weighted by its radiance times its exact solid angle, drawn by a hierarchical warp of
+// the unit square over the texel grid (grid_distribution) that keeps the sampler's
+// stratification. The pdf of a direction is the texel's probability over the texel's
 // solid-angle density, so sampling and lookup agree texel for texel.
 #pragma once
 
@@ -23,10 +23,19 @@ class env_sampler {
         vec3 radiance;
         float pdf;  // solid angle
     };
-    /// u picks the texel (u.y the row, u.x the column within it) and, by what is left of it
-    /// inside the texel's CDF steps, the direction within the texel. Empty when the map is
-    /// black, or for the rare point outside an angular map's disk.
-    std::optional<sample_result> sample(vec2 u) const;
+    /// u picks the texel (grid_distribution's warp) and, by what is left of it inside the
+    /// texel's rectangle of the unit square, the direction within the texel. Empty when the map
+    /// is black, or for the rare point outside an angular map's disk.
+    std::optional<sample_result> sample(vec2 u) const { return finish_sample(begin_sample(u)); }
+    /// The same in two steps, so that a caller can overlap the memory latency of a large map's
+    /// table with other work: begin_sample walks the part of the table that stays in cache and
+    /// starts loading the rest, finish_sample finishes.
+    struct begun_sample {
+        vec2 u;
+        grid_distribution::walk walk;
+    };
+    begun_sample begin_sample(vec2 u) const;
+    std::optional<sample_result> finish_sample(const begun_sample& begun) const;
     float pdf(vec3 world_dir) const;
     bool empty() const { return table_.total() <= 0; }
 
@@ -46,10 +55,6 @@ class env_sampler {
     located locate(vec3 world_dir) const;
     lookup_result lookup(const located& where) const;
 
-    /// Starts loading the CDF entries and the texel entry that sample(u) reads, so that a caller
-    /// can overlap the memory latency of a large map with other work.
-    void prefetch_sampled_texel(vec2 u) const { prefetch(&texels_[size_t(table_.prefetch_cdf(u))]); }
-
   private:
     float jacobian(int texel, vec3 map_dir) const;
     std::optional<vec3> point_in_texel(int texel, vec2 u) const;
@@ -57,7 +62,9 @@ class env_sampler {
     /// checking it.
     bool well_inside(int texel, vec2 u) const;
 
-    // A texel's radiance and probability side by side, so that a lookup reads 16 bytes.
+    // A texel's radiance and probability side by side, so that a lookup reads 16 bytes; kept in
+    // the table's walk order, so that the texels a sample's last line chooses among are side
+    // by side.
     struct texel_entry {
         vec3 radiance;
         float probability;

@@ -160,6 +160,7 @@ struct path {
     int channel = -1;  // the channel it carries, once split at a dispersive surface
     int bounce = 0;
     vec2 u_light;                                     // this bounce's environment light sample
+    env_sampler::begun_sample light_begun;            // its first step, at a hit
     env_sampler::located beyond;                      // where the ray ends if it escapes
     std::optional<env_sampler::sample_result> light;  // the environment sample, at a non-delta hit
 };
@@ -181,7 +182,7 @@ void after_traversal(const render_context& ctx, path& p, const std::optional<hit
         p.beyond = ctx.env.locate(p.r.direction);
         return;
     }
-    ctx.env.prefetch_sampled_texel(p.u_light);
+    p.light_begun = ctx.env.begin_sample(p.u_light);
     prefetch(&ctx.s.meshes[size_t(h->mesh)].triangles[size_t(h->triangle)]);
 }
 
@@ -191,7 +192,7 @@ void sample_env_light(const render_context& ctx, const trace_options& options, p
     if (!h) return;
     const material& mat = ctx.s.materials[size_t(ctx.s.meshes[size_t(h->mesh)].material)];
     bool gathers = !is_delta(mat) && p.bounce < options.max_depth && options.light != light_sampling::bsdf;
-    p.light = gathers ? ctx.env.sample(p.u_light) : std::nullopt;
+    p.light = gathers ? ctx.env.finish_sample(p.light_begun) : std::nullopt;
 }
 
 bool scatter(const render_context& ctx, const trace_options& options, path& p, surface s, const material& mat,

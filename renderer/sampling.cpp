@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "renderer/error.h"
 
@@ -31,74 +33,165 @@ vec3 sample_cosine_hemisphere(vec2 u) {
 
 namespace {
 
-constexpr uint32_t grid_points = uint32_t(1) << 24;
-
-// The integer CDF of weights on the 2^24 grid (uniform where they sum to zero), appended to cdf.
-void append_integer_cdf(std::span<const double> weights,
-                        std::vector<uint32_t, huge_page_allocator<uint32_t>>& cdf) {
-    double total = 0;
-    for (double w : weights) total += w;
-    size_t n = weights.size();
-    double sum = 0;
-    for (size_t i = 0; i < n; ++i) {
-        double fraction = total > 0 ? sum / total : double(i) / double(n);
-        cdf.push_back(uint32_t(std::llround(fraction * double(grid_points))));
-        sum += weights[i];
-    }
-    cdf.push_back(grid_points);
-}
-
-// The guide table of one integer CDF over n cells: 2^(24 - shift) entries, appended to guide.
-template <class vector_type>
-int append_guide(const uint32_t* cdf, size_t n, vector_type& guide) {
-    size_t entries = std::bit_ceil(n);
-    int shift = 24 - std::countr_zero(entries);
-    uint32_t i = 0;
-    for (size_t g = 0; g < entries; ++g) {
-        uint32_t start = uint32_t(g) << shift;
-        while (cdf[i + 1] <= start) ++i;
-        guide.push_back(i);
-    }
-    return shift;
-}
+constexpr uint32_t grid_side = uint32_t(1) << 24;  // the sampler's floats: multiples of 2^-24
 
 }  // namespace
 
 grid_distribution::grid_distribution(std::span<const double> weights, int width) : width_(width) {
-    IBLAB_CHECK(width > 0 && !weights.empty() && weights.size() % size_t(width) == 0 &&
-                weights.size() <= size_t(grid_points));
+    IBLAB_CHECK(width > 0 && !weights.empty() && weights.size() % size_t(width) == 0);
     height_ = int(weights.size() / size_t(width));
-    std::vector<double> row_weights(size_t(height_), 0.0);
-    for (int row = 0; row < height_; ++row)
-        for (int col = 0; col < width; ++col) {
-            double w = weights[size_t(row) * size_t(width) + size_t(col)];
-            IBLAB_CHECK(w >= 0 && std::isfinite(w));
-            row_weights[size_t(row)] += w;
-        }
-    for (double w : row_weights) total_ += w;
-
-    std::vector<uint32_t, huge_page_allocator<uint32_t>> marginal;
-    append_integer_cdf(row_weights, marginal);
-    marginal_cdf_.assign(marginal.begin(), marginal.end());
-    marginal_shift_ = append_guide(marginal_cdf_.data(), size_t(height_), marginal_guide_);
-    conditional_cdf_.reserve(size_t(height_) * size_t(width + 1));
-    conditional_guide_.reserve(size_t(height_) * std::bit_ceil(size_t(width)));
-    for (int row = 0; row < height_; ++row) {
-        append_integer_cdf(weights.subspan(size_t(row) * size_t(width), size_t(width)), conditional_cdf_);
-        guide_shift_ = append_guide(&conditional_cdf_[size_t(row) * size_t(width + 1)], size_t(width),
-                                    conditional_guide_);
+    for (double w : weights) {
+        IBLAB_CHECK(w >= 0 && std::isfinite(w));
+        total_ += w;
     }
+    int log_width = std::countr_zero(std::bit_ceil(unsigned(width_)));
+    int log_height = std::countr_zero(std::bit_ceil(unsigned(height_)));
+    IBLAB_CHECK(log_width <= 24 && log_height <= 24);  // a column and a row each get a grid step
+    halvings_ = log_width + log_height;
+    // The halvings cut the longer side of the block first, x where the sides are equal.
+    for (int h = 0, lw = log_width, lh = log_height; h < halvings_; ++h) {
+        bool x = lw >= lh;
+        if (x) {
+            splits_x_ |= uint64_t(1) << h;
+            --lw;
+        } else {
+            --lh;
+        }
+    }
+    order_x_.assign(size_t(width_), 0);
+    order_y_.assign(size_t(height_), 0);
+    for (int h = 0, jx = 0, jy = 0; h < halvings_; ++h) {
+        // halving h decides bit halvings_ - 1 - h of the order, and the next bit of ix or iy
+        uint32_t order_bit = uint32_t(1) << (halvings_ - 1 - h);
+        bool x = (splits_x_ >> h) & 1;
+        int coordinate_bit = x ? log_width - 1 - jx++ : log_height - 1 - jy++;
+        std::vector<uint32_t>& order = x ? order_x_ : order_y_;
+        for (size_t i = 0; i < order.size(); ++i)
+            if ((i >> coordinate_bit) & 1) order[i] |= order_bit;
+    }
+    int first = halvings_ % halvings_per_line;
+    if (first == 0) first = std::min(halvings_, halvings_per_line);
+    size_t lines = 0;
+    for (int h = 0, n = first; h < halvings_; h += n, n = halvings_per_line) {
+        group_first_.push_back(h);
+        group_halvings_.push_back(n);
+        group_offset_.push_back(lines);
+        lines += size_t(1) << h;  // one line per block the group starts at
+    }
+    thresholds_.assign(lines * size_t(line_entries), 0);
 
-    // The probability of a cell is the product of the two CDF steps that pick it.
+    // The padded cell that path p (its halvings' choices, the first the highest bit) ends in.
+    auto cell_of_path = [&](size_t p) {
+        int ix = 0, iy = 0;
+        for (int h = 0; h < halvings_; ++h) {
+            int bit = int((p >> (halvings_ - 1 - h)) & 1);
+            if ((splits_x_ >> h) & 1)
+                ix = 2 * ix + bit;
+            else
+                iy = 2 * iy + bit;
+        }
+        return std::pair{ix, iy};
+    };
+    // The weight of every block, by its path, level by level (a map that is black everywhere is
+    // split as if uniform, so that sample() still lands in a cell of the grid).
+    std::vector<std::vector<double>> block_weights(size_t(halvings_) + 1);
+    block_weights[size_t(halvings_)].assign(size_t(1) << halvings_, 0.0);
+    for (size_t p = 0; p < block_weights[size_t(halvings_)].size(); ++p) {
+        auto [ix, iy] = cell_of_path(p);
+        if (ix < width_ && iy < height_)
+            block_weights[size_t(halvings_)][p] =
+                total_ > 0 ? weights[size_t(iy) * size_t(width_) + size_t(ix)] : 1.0;
+    }
+    for (int h = halvings_ - 1; h >= 0; --h) {
+        const std::vector<double>& below = block_weights[size_t(h) + 1];
+        std::vector<double>& level = block_weights[size_t(h)];
+        level.resize(size_t(1) << h);
+        for (size_t p = 0; p < level.size(); ++p) level[p] = below[2 * p] + below[2 * p + 1];
+    }
+    // Top down: each block's rectangle on the integer grid, and the threshold that splits it.
+    std::vector<std::pair<uint32_t, uint32_t>> sizes{{grid_side, grid_side}}, next;
+    for (int h = 0, g = 0; h < halvings_; ++h) {
+        if (g + 1 < int(group_first_.size()) && h == group_first_[size_t(g) + 1]) ++g;
+        int depth = h - group_first_[size_t(g)];
+        bool x = (splits_x_ >> h) & 1;
+        const std::vector<double>& below = block_weights[size_t(h) + 1];
+        next.resize(sizes.size() * 2);
+        for (size_t p = 0; p < sizes.size(); ++p) {
+            auto [wx, wy] = sizes[p];
+            uint32_t side = x ? wx : wy;
+            double a = below[2 * p], b = below[2 * p + 1];
+            uint32_t threshold = a + b > 0 ? uint32_t(std::llround(double(side) * (a / (a + b)))) : side / 2;
+            size_t line = group_offset_[size_t(g)] + (p >> depth);
+            size_t entry = ((size_t(1) << depth) - 1) + (p & ((size_t(1) << depth) - 1));
+            thresholds_[line * size_t(line_entries) + entry] = threshold;
+            next[2 * p] = x ? std::pair{threshold, wy} : std::pair{wx, threshold};
+            next[2 * p + 1] = x ? std::pair{wx - threshold, wy} : std::pair{wx, wy - threshold};
+        }
+        sizes.swap(next);
+    }
+    // A cell's probability is the area of its rectangle.
     probabilities_.assign(weights.size(), 0.0f);
     if (total_ <= 0) return;  // nothing to sample: probability 0 everywhere
-    for (int row = 0; row < height_; ++row) {
-        double p_row = double(marginal_cdf_[size_t(row) + 1] - marginal_cdf_[size_t(row)]) * 0x1p-24;
-        const uint32_t* c = &conditional_cdf_[size_t(row) * size_t(width + 1)];
-        for (int col = 0; col < width; ++col)
-            probabilities_[size_t(row) * size_t(width) + size_t(col)] =
-                float(p_row * double(c[col + 1] - c[col]) * 0x1p-24);
+    for (size_t p = 0; p < sizes.size(); ++p) {
+        auto [ix, iy] = cell_of_path(p);
+        if (ix < width_ && iy < height_)
+            probabilities_[size_t(iy) * size_t(width_) + size_t(ix)] =
+                float(double(sizes[p].first) * double(sizes[p].second) * 0x1p-48);
     }
+}
+
+namespace {
+
+// One halving of one axis: k, the point's place in the block's side of `side` grid steps, goes
+// to the upper part (returned 1) or the lower one. Written with masks, not branches: which part
+// is the sampler's to say, and a branch on it is mispredicted half the time.
+inline uint32_t halve(uint32_t threshold, uint32_t& k, uint32_t& side, uint32_t& index) {
+    uint32_t upper = uint32_t(k >= threshold);
+    uint32_t mask = 0u - upper;
+    k -= threshold & mask;
+    side = ((side - threshold) & mask) | (threshold & ~mask);
+    index = 2 * index + upper;
+    return upper;
+}
+
+}  // namespace
+
+[[gnu::always_inline]] inline void grid_distribution::descend(walk& w, int group) const {
+    const uint32_t* line = line_of(w, group);
+    int n = group_halvings_[size_t(group)];
+    uint64_t axes = splits_x_ >> group_first_[size_t(group)];  // bit d: halving d splits x
+    // in locals, so that the chain of halvings stays in registers
+    uint32_t kx = w.kx, ky = w.ky, wx = w.wx, wy = w.wy, ix = uint32_t(w.ix), iy = uint32_t(w.iy), entry = 0;
+#pragma GCC unroll 4
+    for (int d = 0; d < n; ++d) {
+        uint32_t threshold = line[entry];
+        uint32_t upper = (axes >> d) & 1  // the same for every sample: predicted
+                             ? halve(threshold, kx, wx, ix)
+                             : halve(threshold, ky, wy, iy);
+        entry = 2 * entry + 1 + upper;
+    }
+    w = {kx, ky, wx, wy, int(ix), int(iy), (w.line << n) + (entry - ((uint32_t(1) << n) - 1))};
+}
+
+grid_distribution::walk grid_distribution::begin_sample(vec2 u) const {
+    auto grid_point = [](float v) { return std::min(uint32_t(std::max(v, 0.0f) * 0x1p24f), grid_side - 1); };
+    walk w{grid_point(u.x), grid_point(u.y), grid_side, grid_side};
+    int last = int(group_first_.size()) - 1;
+    for (int g = 0; g < last; ++g) descend(w, g);
+    if (last >= 0) prefetch(line_of(w, last));
+    return w;
+}
+
+grid_distribution::sample_result grid_distribution::finish_sample(walk w, vec2 u) const {
+    if (!group_first_.empty()) descend(w, int(group_first_.size()) - 1);
+    // the place of u in the cell's rectangle, the fraction of u's grid step included
+    auto place = [](float v, uint32_t k, uint32_t side) {
+        float step = std::max(v, 0.0f) * 0x1p24f;
+        float within = float(k) + (step - std::floor(step));
+        return std::min(within / float(side), 0x1.fffffep-1f);
+    };
+    // after the last line, w.line is the walk's whole path: the cell's walk order
+    return {w.iy * width_ + w.ix, {place(u.x, w.kx, w.wx), place(u.y, w.ky, w.wy)}, w.line};
 }
 
 }  // namespace iblab

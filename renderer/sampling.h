@@ -1,4 +1,4 @@
-// Warps from the unit square with their pdfs, and a piecewise-constant 1D distribution.
+// Warps from the unit square with their pdfs, and a piecewise-constant distribution over a grid.
 #pragma once
 
 #include <algorithm>
@@ -26,36 +26,27 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
     return a + b > 0 ? a / (a + b) : 0;
 }
 
-/// Integer CDFs on the 2^24 grid of the sampler's uniform floats: cell i holds the grid points
-/// [cdf[i], cdf[i + 1]), so a 24-bit uniform float picks it with probability exactly
-/// (cdf[i + 1] - cdf[i]) / 2^24. A guide table (Chen and Asau's cutpoint method) gives, for each
-/// of 2^k equal intervals of the grid, the cell its start falls in, so that a lookup reads the
-/// guide and then scans a cell or two, in place of a binary search's chain of cache misses.
-struct guided_cdf_view {
-    const uint32_t* cdf;    // n + 1 entries, 0 .. 2^24, non-decreasing
-    const uint32_t* guide;  // 2^(24 - shift) entries
-    int shift;
-
-    /// The cell of grid point k (0 <= k < 2^24).
-    int find(uint32_t k) const {
-        uint32_t i = guide[k >> shift];
-        while (cdf[i + 1] <= k) ++i;
-        return int(i);
-    }
-};
-
 /// A discrete distribution over the cells of a row-major grid proportional to non-negative
-/// weights, sampled by inverting the marginal CDF over rows with u.y and the picked row's
-/// conditional CDF with u.x. The warp is continuous within a row and monotone in both
-/// coordinates: neighbouring points of the unit square land in the same or neighbouring cells,
-/// so the sampler's stratification carries over to the cells (an alias table scatters them).
-/// What is left of u inside the cell's CDF step is returned as a point of the cell's own unit
-/// square (it has cdf step levels per axis: 2^24 for a cell holding all the light).
+/// weights, sampled by a hierarchical warp (Clarberg et al. 2005, "Wavelet importance
+/// sampling", section 4): the grid, padded with empty cells to powers of two, is halved again
+/// and again, across its longer side first, and at each halving the point of the unit square
+/// goes to the half it falls in, the square split between the halves in proportion to their
+/// weights. So every block of cells that a halving makes is reached from one rectangle of the
+/// unit square, and a stratified point set lands stratified on the blocks at every scale: the
+/// cells of a region of the map are near each other in u whatever the map looks like, where a
+/// marginal and conditional CDF warp hands neighbouring rows unrelated stretches of u.x (it left
+/// diffuse_sunlit's direct light 1.26x noisier per sample at 64 spp and 1.15x at 256, against
+/// the same Cycles renders in bench_cycles). What is left
+/// of u inside the cell's rectangle is returned as a point of the cell's own unit square.
 ///
-/// Exactness: the CDFs are integers on the 2^24 grid (see guided_cdf_view), so probability()
-/// is exactly the product of the two steps that sample() inverts: the reported probabilities
-/// are those of sampling (a cell whose weight rounds away gets probability 0, honestly
-/// reported).
+/// Exactness: the rectangles are integer ones on the 2^24 x 2^24 grid of the sampler's uniform
+/// floats, each halving a threshold on that grid, so probability() is exactly the area of the
+/// rectangle that sample() maps to the cell: the reported probabilities are those of sampling
+/// (a cell whose weight rounds away gets probability 0, honestly reported).
+///
+/// Layout: the thresholds of four consecutive halvings below a block (15 of them) share one
+/// 64-byte line, so that a sample of a 1024 x 512 grid (19 halvings) reads five lines, the
+/// first ones shared by every sample and in cache.
 class grid_distribution {
   public:
     grid_distribution() = default;
@@ -63,51 +54,61 @@ class grid_distribution {
 
     struct sample_result {
         int index;
-        vec2 u_cell;  // the point's place in the cell, in [0, 1)^2
+        vec2 u_cell;   // the point's place in the cell, in [0, 1)^2
+        size_t order;  // the cell's walk_order()
     };
-    sample_result sample(vec2 u) const {
-        float ky = u.y * 0x1p24f, kx = u.x * 0x1p24f;  // exact: a power-of-two scale
-        int row = marginal().find(uint32_t(ky));
-        guided_cdf_view c = conditional(row);
-        int col = c.find(uint32_t(kx));
-        const uint32_t* m = marginal_cdf_.data();
-        return {row * width_ + col,
-                {remainder(kx, c.cdf[col], c.cdf[col + 1]), remainder(ky, m[row], m[row + 1])}};
+    /// Where a sample stands after the halvings before the last line it reads: the point's
+    /// place in its block's rectangle (integer grid steps from the corner), the rectangle's
+    /// size, the block's place in the padded grid and its line.
+    struct walk {
+        uint32_t kx, ky, wx, wy;
+        int ix = 0, iy = 0;
+        size_t line = 0;  // within the last group's lines
+    };
+    /// The first part of sample(u): every halving but the last line's, whose load it starts,
+    /// so that a caller can overlap that line's latency with other work.
+    walk begin_sample(vec2 u) const;
+    /// The rest: the last line's halvings, the cell and u's place in it.
+    sample_result finish_sample(walk w, vec2 u) const;
+    sample_result sample(vec2 u) const { return finish_sample(begin_sample(u), u); }
+
+    /// The cells in the order of the walk (the halvings' choices, read as a binary number), so
+    /// that a caller can keep what it reads about a cell in that order: the cells of the last
+    /// line a sample reads are then side by side, to be loaded with it. Padding included, so
+    /// the orders run to order_count().
+    size_t walk_order(int index) const {
+        return size_t(order_x_[size_t(index % width_)] | order_y_[size_t(index / width_)]);
     }
-    /// Reads the guide entry that sample(u) reads in its row (the marginal's tables are small
-    /// and stay in cache) and starts loading the CDF entry the scan starts at; returns the cell
-    /// there, the cell sample(u) gives or one just before it.
-    int prefetch_cdf(vec2 u) const {
-        int row = marginal().find(uint32_t(u.y * 0x1p24f));
-        uint32_t i = conditional_guide_[guide_offset(row) + (uint32_t(u.x * 0x1p24f) >> guide_shift_)];
-        prefetch(&conditional_cdf_[size_t(row) * size_t(width_ + 1) + i]);
-        return row * width_ + int(i);
+    size_t order_count() const { return size_t(1) << halvings_; }
+    /// The walk order of the first cell of the block whose line w stands before, and the
+    /// number of its cells.
+    size_t block_order(const walk& w) const {
+        return group_halvings_.empty() ? 0 : w.line << group_halvings_.back();
     }
+    size_t block_cells() const { return group_halvings_.empty() ? 1 : size_t(1) << group_halvings_.back(); }
     float probability(int index) const { return probabilities_[size_t(index)]; }
     int size() const { return int(probabilities_.size()); }
     double total() const { return total_; }
 
   private:
-    // The place of k within the CDF step [lo, hi), in [0, 1).
-    static float remainder(float k, uint32_t lo, uint32_t hi) {
-        return std::min((k - float(lo)) / float(hi - lo), 0x1.fffffep-1f);
+    static constexpr int halvings_per_line = 4, line_entries = 16;
+    /// Applies the halvings of group g to w.
+    void descend(walk& w, int group) const;
+    const uint32_t* line_of(const walk& w, int group) const {
+        return &thresholds_[(group_offset_[size_t(group)] + w.line) * size_t(line_entries)];
     }
-    guided_cdf_view marginal() const {
-        return {marginal_cdf_.data(), marginal_guide_.data(), marginal_shift_};
-    }
-    guided_cdf_view conditional(int row) const {
-        return {&conditional_cdf_[size_t(row) * size_t(width_ + 1)], &conditional_guide_[guide_offset(row)],
-                guide_shift_};
-    }
-    size_t guide_offset(int row) const { return size_t(row) << (24 - guide_shift_); }
 
     int width_ = 0, height_ = 0;
-    std::vector<uint32_t> marginal_cdf_, marginal_guide_;
-    int marginal_shift_ = 24;
+    int halvings_ = 0;
+    uint64_t splits_x_ = 0;  // bit h: halving h splits the x side (else the y side)
+    // groups of consecutive halvings, one line per block the group starts at; the first group
+    // holds what is left over from fours, so that the largest group is a full one
+    std::vector<int> group_first_, group_halvings_;
+    std::vector<size_t> group_offset_;  // in lines
     // read at random: huge pages
-    std::vector<uint32_t, huge_page_allocator<uint32_t>> conditional_cdf_, conditional_guide_;
-    int guide_shift_ = 24;
+    std::vector<uint32_t, huge_page_allocator<uint32_t>> thresholds_;
     std::vector<float> probabilities_;
+    std::vector<uint32_t> order_x_, order_y_;  // a column's and a row's bits of walk_order()
     double total_ = 0;
 };
 
