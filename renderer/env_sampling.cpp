@@ -61,7 +61,7 @@ float env_sampler::jacobian(int texel, vec3 map_dir) const {
 
 env_sampler::begun_sample env_sampler::begin_sample(vec2 u) const {
     begun_sample begun{u, table_.begin_sample(u)};
-    // the texels of the block the last line halves: side by side in walk order
+    // the texels among which the last line chooses: side by side in walk order
     const texel_entry* block = &texels_[table_.block_order(begun.walk)];
     size_t bytes = table_.block_cells() * sizeof(texel_entry);
     for (size_t offset = 0; offset < bytes; offset += 64)
@@ -114,12 +114,13 @@ env_sampler::lookup_result env_sampler::lookup(vec3 world_dir) const {
 env_sampler::located env_sampler::locate(vec3 world_dir) const {
     vec3 map_dir = map_from_world(*env_, world_dir);
     int texel = texel_index(*env_, map_dir);
-    prefetch(&texels_[table_.walk_order(texel)]);
-    return {texel, map_dir};
+    size_t entry = table_.walk_order(texel);
+    prefetch(&texels_[entry]);
+    return {texel, entry, map_dir};
 }
 
 env_sampler::lookup_result env_sampler::lookup(const located& where) const {
-    const texel_entry& e = texels_[table_.walk_order(where.texel)];
+    const texel_entry& e = texels_[where.entry];
     return {e.radiance, e.probability > 0 ? e.probability / jacobian(where.texel, where.map_dir) : 0};
 }
 

@@ -29,7 +29,8 @@ class env_sampler {
     std::optional<sample_result> sample(vec2 u) const { return finish_sample(begin_sample(u)); }
     /// The same in two steps, so that a caller can overlap the memory latency of a large map's
     /// table with other work: begin_sample walks the part of the table that stays in cache and
-    /// starts loading the rest, finish_sample finishes.
+    /// starts loading the rest (the last line of the table it reads, and the texels that line
+    /// chooses among), finish_sample finishes.
     struct begun_sample {
         vec2 u;
         grid_distribution::walk walk;
@@ -50,6 +51,7 @@ class env_sampler {
     /// that a lookup after traversal finds it in cache.
     struct located {
         int texel;
+        size_t entry;  // the texel's place in texels_
         vec3 map_dir;
     };
     located locate(vec3 world_dir) const;

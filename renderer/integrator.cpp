@@ -160,7 +160,8 @@ struct path {
     int channel = -1;  // the channel it carries, once split at a dispersive surface
     int bounce = 0;
     vec2 u_light;                                     // this bounce's environment light sample
-    env_sampler::begun_sample light_begun;            // its first step, at a hit
+    bool gathers = false;                             // the hit takes an environment sample
+    env_sampler::begun_sample light_begun;            // its first step
     env_sampler::located beyond;                      // where the ray ends if it escapes
     std::optional<env_sampler::sample_result> light;  // the environment sample, at a non-delta hit
 };
@@ -176,23 +177,23 @@ void before_trace(path& p, sampler& beauty) {
     ++p.result.rays;
 }
 
-// Between traversal and shading: starts loading what the shading of the bounce reads.
-void after_traversal(const render_context& ctx, path& p, const std::optional<hit>& h) {
+// Between traversal and shading: starts loading what the shading of the bounce reads, and
+// begins the environment sample of a hit that gathers light.
+void after_traversal(const render_context& ctx, const trace_options& options, path& p,
+                     const std::optional<hit>& h) {
     if (!h) {
         p.beyond = ctx.env.locate(p.r.direction);
         return;
     }
-    p.light_begun = ctx.env.begin_sample(p.u_light);
+    const material& mat = ctx.s.materials[size_t(ctx.s.meshes[size_t(h->mesh)].material)];
+    p.gathers = !is_delta(mat) && p.bounce < options.max_depth && options.light != light_sampling::bsdf;
+    if (p.gathers) p.light_begun = ctx.env.begin_sample(p.u_light);
     prefetch(&ctx.s.meshes[size_t(h->mesh)].triangles[size_t(h->triangle)]);
 }
 
-// Then the environment sample of a hit that gathers light, ahead of the rest of its shading.
-void sample_env_light(const render_context& ctx, const trace_options& options, path& p,
-                      const std::optional<hit>& h) {
-    if (!h) return;
-    const material& mat = ctx.s.materials[size_t(ctx.s.meshes[size_t(h->mesh)].material)];
-    bool gathers = !is_delta(mat) && p.bounce < options.max_depth && options.light != light_sampling::bsdf;
-    p.light = gathers ? ctx.env.finish_sample(p.light_begun) : std::nullopt;
+// Then the environment sample, finished ahead of the rest of the hit's shading.
+void sample_env_light(const render_context& ctx, path& p, const std::optional<hit>& h) {
+    p.light = h && p.gathers ? ctx.env.finish_sample(p.light_begun) : std::nullopt;
 }
 
 bool scatter(const render_context& ctx, const trace_options& options, path& p, surface s, const material& mat,
@@ -230,8 +231,8 @@ void trace_to_end(const render_context& ctx, const trace_options& options, path&
     for (;;) {
         before_trace(p, beauty);
         std::optional<hit> h = ctx.accel.intersect(p.r);
-        after_traversal(ctx, p, h);
-        sample_env_light(ctx, options, p, h);
+        after_traversal(ctx, options, p, h);
+        sample_env_light(ctx, p, h);
         if (!after_trace(ctx, options, p, h, beauty, aov)) break;
     }
 }
@@ -390,9 +391,9 @@ void trace_samples(const render_context& ctx, const trace_options& options,
         if (live == 0) break;
         ctx.accel.intersect(std::span(rays).first(n), std::span(active).first(n), hits, coherent);
         for (size_t i = 0; i < n; ++i)
-            if (active[i]) after_traversal(ctx, paths[i], hits[i]);
+            if (active[i]) after_traversal(ctx, options, paths[i], hits[i]);
         for (size_t i = 0; i < n; ++i)
-            if (active[i]) sample_env_light(ctx, options, paths[i], hits[i]);
+            if (active[i]) sample_env_light(ctx, paths[i], hits[i]);
         for (size_t i = 0; i < n; ++i)
             if (active[i])
                 active[i] = after_trace(ctx, options, paths[i], hits[i], *samples[i].beauty, *samples[i].aov);

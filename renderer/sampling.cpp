@@ -44,20 +44,15 @@ grid_distribution::grid_distribution(std::span<const double> weights, int width)
         IBLAB_CHECK(w >= 0 && std::isfinite(w));
         total_ += w;
     }
-    int log_width = std::countr_zero(std::bit_ceil(unsigned(width_)));
-    int log_height = std::countr_zero(std::bit_ceil(unsigned(height_)));
-    IBLAB_CHECK(log_width <= 24 && log_height <= 24);  // a column and a row each get a grid step
-    halvings_ = log_width + log_height;
-    // The halvings cut the longer side of the block first, x where the sides are equal.
-    for (int h = 0, lw = log_width, lh = log_height; h < halvings_; ++h) {
-        bool x = lw >= lh;
-        if (x) {
-            splits_x_ |= uint64_t(1) << h;
-            --lw;
-        } else {
-            --lh;
-        }
-    }
+    // The grid is padded to a square whose side is a power of two, halved across x and then y
+    // in turn: so every group of halvings (2 or 4) starts with an x halving, and descend() is
+    // one fixed sequence (a 2:1 lat-long map pads to 2:2; the padding is never reached).
+    int side_log = std::max(std::countr_zero(std::bit_ceil(unsigned(width_))),
+                            std::countr_zero(std::bit_ceil(unsigned(height_))));
+    IBLAB_CHECK(side_log <= 24);  // a column and a row each get a grid step
+    int log_width = side_log, log_height = side_log;
+    halvings_ = 2 * side_log;
+    for (int h = 0; h < halvings_; h += 2) splits_x_ |= uint64_t(1) << h;
     order_x_.assign(size_t(width_), 0);
     order_y_.assign(size_t(height_), 0);
     for (int h = 0, jx = 0, jy = 0; h < halvings_; ++h) {
@@ -156,34 +151,31 @@ inline uint32_t halve(uint32_t threshold, uint32_t& k, uint32_t& side, uint32_t&
 
 }  // namespace
 
-[[gnu::always_inline]] inline void grid_distribution::descend(walk& w, int group) const {
-    const uint32_t* line = line_of(w, group);
-    int n = group_halvings_[size_t(group)];
-    uint64_t axes = splits_x_ >> group_first_[size_t(group)];  // bit d: halving d splits x
+[[gnu::always_inline]] inline void grid_distribution::descend(walk& w) const {
+    const uint32_t* line = line_of(w, w.group);
+    int n = group_halvings_[size_t(w.group)];  // 2 or 4: x, y (, x, y)
     // in locals, so that the chain of halvings stays in registers
     uint32_t kx = w.kx, ky = w.ky, wx = w.wx, wy = w.wy, ix = uint32_t(w.ix), iy = uint32_t(w.iy), entry = 0;
-#pragma GCC unroll 4
-    for (int d = 0; d < n; ++d) {
-        uint32_t threshold = line[entry];
-        uint32_t upper = (axes >> d) & 1  // the same for every sample: predicted
-                             ? halve(threshold, kx, wx, ix)
-                             : halve(threshold, ky, wy, iy);
-        entry = 2 * entry + 1 + upper;
-    }
-    w = {kx, ky, wx, wy, int(ix), int(iy), (w.line << n) + (entry - ((uint32_t(1) << n) - 1))};
+    auto halve_x_then_y = [&] {
+        entry = 2 * entry + 1 + halve(line[entry], kx, wx, ix);
+        entry = 2 * entry + 1 + halve(line[entry], ky, wy, iy);
+    };
+    halve_x_then_y();
+    if (n == 4) halve_x_then_y();
+    w = {kx, ky, wx, wy, int(ix), int(iy), (w.line << n) + (entry - ((uint32_t(1) << n) - 1)), w.group + 1};
 }
 
 grid_distribution::walk grid_distribution::begin_sample(vec2 u) const {
     auto grid_point = [](float v) { return std::min(uint32_t(std::max(v, 0.0f) * 0x1p24f), grid_side - 1); };
     walk w{grid_point(u.x), grid_point(u.y), grid_side, grid_side};
     int last = int(group_first_.size()) - 1;
-    for (int g = 0; g < last; ++g) descend(w, g);
+    while (w.group < last) descend(w);
     if (last >= 0) prefetch(line_of(w, last));
     return w;
 }
 
 grid_distribution::sample_result grid_distribution::finish_sample(walk w, vec2 u) const {
-    if (!group_first_.empty()) descend(w, int(group_first_.size()) - 1);
+    while (w.group < int(group_first_.size())) descend(w);
     // the place of u in the cell's rectangle, the fraction of u's grid step included
     auto place = [](float v, uint32_t k, uint32_t side) {
         float step = std::max(v, 0.0f) * 0x1p24f;

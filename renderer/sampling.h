@@ -28,15 +28,15 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
 
 /// A discrete distribution over the cells of a row-major grid proportional to non-negative
 /// weights, sampled by a hierarchical warp (Clarberg et al. 2005, "Wavelet importance
-/// sampling", section 4): the grid, padded with empty cells to powers of two, is halved again
-/// and again, across its longer side first, and at each halving the point of the unit square
-/// goes to the half it falls in, the square split between the halves in proportion to their
-/// weights. So every block of cells that a halving makes is reached from one rectangle of the
-/// unit square, and a stratified point set lands stratified on the blocks at every scale: the
-/// cells of a region of the map are near each other in u whatever the map looks like, where a
-/// marginal and conditional CDF warp hands neighbouring rows unrelated stretches of u.x (it left
-/// diffuse_sunlit's direct light 1.26x noisier per sample at 64 spp and 1.15x at 256, against
-/// the same Cycles renders in bench_cycles). What is left
+/// sampling", section 4): the grid, padded with empty cells to a square whose side is a power
+/// of two, is halved again and again, across x and then y in turn, and at each halving the
+/// point of the unit square goes to the half it falls in, the square split between the halves
+/// in proportion to their weights. So every block of cells that a halving makes is reached
+/// from one rectangle of the unit square, and a stratified point set lands stratified on the
+/// blocks at every scale: the cells of a region of the map are near each other in u whatever
+/// the map looks like, where a marginal and conditional CDF warp hands neighbouring rows
+/// unrelated stretches of u.x (it left diffuse_sunlit's direct light 1.26x noisier per sample
+/// at 64 spp and 1.15x at 256, against the same Cycles renders in bench_cycles). What is left
 /// of u inside the cell's rectangle is returned as a point of the cell's own unit square.
 ///
 /// Exactness: the rectangles are integer ones on the 2^24 x 2^24 grid of the sampler's uniform
@@ -45,8 +45,8 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
 /// (a cell whose weight rounds away gets probability 0, honestly reported).
 ///
 /// Layout: the thresholds of four consecutive halvings below a block (15 of them) share one
-/// 64-byte line, so that a sample of a 1024 x 512 grid (19 halvings) reads five lines, the
-/// first ones shared by every sample and in cache.
+/// 64-byte line, so that a sample of a 1024 x 512 grid (padded to 1024 x 1024: 20 halvings)
+/// reads five lines, the first ones shared by many samples and in cache.
 class grid_distribution {
   public:
     grid_distribution() = default;
@@ -57,16 +57,18 @@ class grid_distribution {
         vec2 u_cell;   // the point's place in the cell, in [0, 1)^2
         size_t order;  // the cell's walk_order()
     };
-    /// Where a sample stands after the halvings before the last line it reads: the point's
-    /// place in its block's rectangle (integer grid steps from the corner), the rectangle's
-    /// size, the block's place in the padded grid and its line.
+    /// A sample on its way down the table: the point's place in its block's rectangle (integer
+    /// grid steps from the corner), the rectangle's size, the block's place in the padded grid,
+    /// and the group of halvings whose line comes next.
     struct walk {
         uint32_t kx, ky, wx, wy;
         int ix = 0, iy = 0;
-        size_t line = 0;  // within the last group's lines
+        size_t line = 0;  // within the group's lines
+        int group = 0;
     };
     /// The first part of sample(u): every halving but the last line's, whose load it starts,
-    /// so that a caller can overlap that line's latency with other work.
+    /// so that a caller can overlap that line's latency with other work (the lines before it
+    /// are shared by many samples and stay in cache).
     walk begin_sample(vec2 u) const;
     /// The rest: the last line's halvings, the cell and u's place in it.
     sample_result finish_sample(walk w, vec2 u) const;
@@ -80,8 +82,8 @@ class grid_distribution {
         return size_t(order_x_[size_t(index % width_)] | order_y_[size_t(index / width_)]);
     }
     size_t order_count() const { return size_t(1) << halvings_; }
-    /// The walk order of the first cell of the block whose line w stands before, and the
-    /// number of its cells.
+    /// The walk order of the first cell of the block a walk that stands before the last line
+    /// ends in, and the number of its cells.
     size_t block_order(const walk& w) const {
         return group_halvings_.empty() ? 0 : w.line << group_halvings_.back();
     }
@@ -92,8 +94,8 @@ class grid_distribution {
 
   private:
     static constexpr int halvings_per_line = 4, line_entries = 16;
-    /// Applies the halvings of group g to w.
-    void descend(walk& w, int group) const;
+    /// Applies the halvings of w's group to it, and moves it to the next group.
+    void descend(walk& w) const;
     const uint32_t* line_of(const walk& w, int group) const {
         return &thresholds_[(group_offset_[size_t(group)] + w.line) * size_t(line_entries)];
     }

@@ -136,8 +136,11 @@ TEST(grid_distribution, never_samples_a_cell_without_weight) {
         ASSERT_GT(w[size_t(s.index)], 0) << s.index;
         ASSERT_TRUE(s.u_cell.x >= 0 && s.u_cell.x < 1 && s.u_cell.y >= 0 && s.u_cell.y < 1);
     }
-    for (int cell = 0; cell < width * height; ++cell)
-        if (w[size_t(cell)] == 0) EXPECT_EQ(d.probability(cell), 0) << cell;
+    for (int cell = 0; cell < width * height; ++cell) {
+        if (w[size_t(cell)] == 0) {
+            EXPECT_EQ(d.probability(cell), 0) << cell;
+        }
+    }
 }
 
 TEST(grid_distribution, a_black_grid_has_no_probability_and_samples_stay_inside) {
