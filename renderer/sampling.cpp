@@ -44,26 +44,31 @@ grid_distribution::grid_distribution(std::span<const double> weights, int width)
         IBLAB_CHECK(w >= 0 && std::isfinite(w));
         total_ += w;
     }
-    // The grid is padded to a square whose side is a power of two, halved across x and then y
-    // in turn: so every group of halvings (2 or 4) starts with an x halving, and descend() is
-    // one fixed sequence (a 2:1 lat-long map pads to 2:2; the padding is never reached).
+    // The grid is padded to a square whose side is a power of two, halved across y and then x
+    // in turn: so every group of halvings (2 or 4) starts with a y halving, and descend() is one
+    // fixed sequence. A wide grid's padding (a 2:1 lat-long map's: the square's lower half) is
+    // then the upper side of the first halvings, so the cells' walk orders run low, and the
+    // tables kept in that order are no larger than the grid's own.
     int side_log = std::max(std::countr_zero(std::bit_ceil(unsigned(width_))),
                             std::countr_zero(std::bit_ceil(unsigned(height_))));
     IBLAB_CHECK(side_log <= 24);  // a column and a row each get a grid step
-    int log_width = side_log, log_height = side_log;
     halvings_ = 2 * side_log;
-    for (int h = 0; h < halvings_; h += 2) splits_x_ |= uint64_t(1) << h;
+    for (int h = 1; h < halvings_; h += 2) splits_x_ |= uint64_t(1) << h;
     order_x_.assign(size_t(width_), 0);
     order_y_.assign(size_t(height_), 0);
-    for (int h = 0, jx = 0, jy = 0; h < halvings_; ++h) {
-        // halving h decides bit halvings_ - 1 - h of the order, and the next bit of ix or iy
+    for (int h = 0; h < halvings_; ++h) {
+        // halving h decides bit halvings_ - 1 - h of the order, and bit side_log - 1 - h / 2 of
+        // the cell's column or row
         uint32_t order_bit = uint32_t(1) << (halvings_ - 1 - h);
-        bool x = (splits_x_ >> h) & 1;
-        int coordinate_bit = x ? log_width - 1 - jx++ : log_height - 1 - jy++;
-        std::vector<uint32_t>& order = x ? order_x_ : order_y_;
+        int coordinate_bit = side_log - 1 - h / 2;
+        std::vector<uint32_t>& order = (splits_x_ >> h) & 1 ? order_x_ : order_y_;
         for (size_t i = 0; i < order.size(); ++i)
             if ((i >> coordinate_bit) & 1) order[i] |= order_bit;
     }
+    order_count_ = walk_order(width_ * height_ - 1) + 1;  // the last cell's order is the largest
+    // The blocks at level h that hold a cell of the grid: their paths run to this count.
+    auto blocks_at = [&](int h) { return ((order_count_ - 1) >> (halvings_ - h)) + 1; };
+
     int first = halvings_ % halvings_per_line;
     if (first == 0) first = std::min(halvings_, halvings_per_line);
     size_t lines = 0;
@@ -71,37 +76,25 @@ grid_distribution::grid_distribution(std::span<const double> weights, int width)
         group_first_.push_back(h);
         group_halvings_.push_back(n);
         group_offset_.push_back(lines);
-        lines += size_t(1) << h;  // one line per block the group starts at
+        lines += blocks_at(h);  // one line per block the group starts at
     }
     thresholds_.assign(lines * size_t(line_entries), 0);
 
-    // The padded cell that path p (its halvings' choices, the first the highest bit) ends in.
-    auto cell_of_path = [&](size_t p) {
-        int ix = 0, iy = 0;
-        for (int h = 0; h < halvings_; ++h) {
-            int bit = int((p >> (halvings_ - 1 - h)) & 1);
-            if ((splits_x_ >> h) & 1)
-                ix = 2 * ix + bit;
-            else
-                iy = 2 * iy + bit;
-        }
-        return std::pair{ix, iy};
-    };
     // The weight of every block, by its path, level by level (a map that is black everywhere is
-    // split as if uniform, so that sample() still lands in a cell of the grid).
+    // split as if uniform, so that sample() still lands in a cell of the grid); blocks past
+    // blocks_at(h) are padding, of weight 0.
     std::vector<std::vector<double>> block_weights(size_t(halvings_) + 1);
-    block_weights[size_t(halvings_)].assign(size_t(1) << halvings_, 0.0);
-    for (size_t p = 0; p < block_weights[size_t(halvings_)].size(); ++p) {
-        auto [ix, iy] = cell_of_path(p);
-        if (ix < width_ && iy < height_)
-            block_weights[size_t(halvings_)][p] =
-                total_ > 0 ? weights[size_t(iy) * size_t(width_) + size_t(ix)] : 1.0;
-    }
+    block_weights[size_t(halvings_)].assign(order_count_, 0.0);
+    for (int i = 0; i < width_ * height_; ++i)
+        block_weights[size_t(halvings_)][walk_order(i)] = total_ > 0 ? weights[size_t(i)] : 1.0;
+    auto weight = [&](int h, size_t p) {
+        const std::vector<double>& level = block_weights[size_t(h)];
+        return p < level.size() ? level[p] : 0.0;
+    };
     for (int h = halvings_ - 1; h >= 0; --h) {
-        const std::vector<double>& below = block_weights[size_t(h) + 1];
-        std::vector<double>& level = block_weights[size_t(h)];
-        level.resize(size_t(1) << h);
-        for (size_t p = 0; p < level.size(); ++p) level[p] = below[2 * p] + below[2 * p + 1];
+        block_weights[size_t(h)].resize(blocks_at(h));
+        for (size_t p = 0; p < block_weights[size_t(h)].size(); ++p)
+            block_weights[size_t(h)][p] = weight(h + 1, 2 * p) + weight(h + 1, 2 * p + 1);
     }
     // Top down: each block's rectangle on the integer grid, and the threshold that splits it.
     std::vector<std::pair<uint32_t, uint32_t>> sizes{{grid_side, grid_side}}, next;
@@ -109,29 +102,27 @@ grid_distribution::grid_distribution(std::span<const double> weights, int width)
         if (g + 1 < int(group_first_.size()) && h == group_first_[size_t(g) + 1]) ++g;
         int depth = h - group_first_[size_t(g)];
         bool x = (splits_x_ >> h) & 1;
-        const std::vector<double>& below = block_weights[size_t(h) + 1];
-        next.resize(sizes.size() * 2);
+        next.resize(blocks_at(h + 1));
         for (size_t p = 0; p < sizes.size(); ++p) {
             auto [wx, wy] = sizes[p];
             uint32_t side = x ? wx : wy;
-            double a = below[2 * p], b = below[2 * p + 1];
+            double a = weight(h + 1, 2 * p), b = weight(h + 1, 2 * p + 1);
             uint32_t threshold = a + b > 0 ? uint32_t(std::llround(double(side) * (a / (a + b)))) : side / 2;
             size_t line = group_offset_[size_t(g)] + (p >> depth);
             size_t entry = ((size_t(1) << depth) - 1) + (p & ((size_t(1) << depth) - 1));
             thresholds_[line * size_t(line_entries) + entry] = threshold;
             next[2 * p] = x ? std::pair{threshold, wy} : std::pair{wx, threshold};
-            next[2 * p + 1] = x ? std::pair{wx - threshold, wy} : std::pair{wx, wy - threshold};
+            if (2 * p + 1 < next.size())
+                next[2 * p + 1] = x ? std::pair{wx - threshold, wy} : std::pair{wx, wy - threshold};
         }
         sizes.swap(next);
     }
     // A cell's probability is the area of its rectangle.
     probabilities_.assign(weights.size(), 0.0f);
     if (total_ <= 0) return;  // nothing to sample: probability 0 everywhere
-    for (size_t p = 0; p < sizes.size(); ++p) {
-        auto [ix, iy] = cell_of_path(p);
-        if (ix < width_ && iy < height_)
-            probabilities_[size_t(iy) * size_t(width_) + size_t(ix)] =
-                float(double(sizes[p].first) * double(sizes[p].second) * 0x1p-48);
+    for (int i = 0; i < width_ * height_; ++i) {
+        auto [wx, wy] = sizes[walk_order(i)];
+        probabilities_[size_t(i)] = float(double(wx) * double(wy) * 0x1p-48);
     }
 }
 
@@ -153,15 +144,15 @@ inline uint32_t halve(uint32_t threshold, uint32_t& k, uint32_t& side, uint32_t&
 
 [[gnu::always_inline]] inline void grid_distribution::descend(walk& w) const {
     const uint32_t* line = line_of(w, w.group);
-    int n = group_halvings_[size_t(w.group)];  // 2 or 4: x, y (, x, y)
+    int n = group_halvings_[size_t(w.group)];  // 2 or 4: y, x (, y, x)
     // in locals, so that the chain of halvings stays in registers
     uint32_t kx = w.kx, ky = w.ky, wx = w.wx, wy = w.wy, ix = uint32_t(w.ix), iy = uint32_t(w.iy), entry = 0;
-    auto halve_x_then_y = [&] {
-        entry = 2 * entry + 1 + halve(line[entry], kx, wx, ix);
+    auto halve_y_then_x = [&] {
         entry = 2 * entry + 1 + halve(line[entry], ky, wy, iy);
+        entry = 2 * entry + 1 + halve(line[entry], kx, wx, ix);
     };
-    halve_x_then_y();
-    if (n == 4) halve_x_then_y();
+    halve_y_then_x();
+    if (n == 4) halve_y_then_x();
     w = {kx, ky, wx, wy, int(ix), int(iy), (w.line << n) + (entry - ((uint32_t(1) << n) - 1)), w.group + 1};
 }
 

@@ -29,7 +29,7 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
 /// A discrete distribution over the cells of a row-major grid proportional to non-negative
 /// weights, sampled by a hierarchical warp (Clarberg et al. 2005, "Wavelet importance
 /// sampling", section 4): the grid, padded with empty cells to a square whose side is a power
-/// of two, is halved again and again, across x and then y in turn, and at each halving the
+/// of two, is halved again and again, across y and then x in turn, and at each halving the
 /// point of the unit square goes to the half it falls in, the square split between the halves
 /// in proportion to their weights. So every block of cells that a halving makes is reached
 /// from one rectangle of the unit square, and a stratified point set lands stratified on the
@@ -45,8 +45,9 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
 /// (a cell whose weight rounds away gets probability 0, honestly reported).
 ///
 /// Layout: the thresholds of four consecutive halvings below a block (15 of them) share one
-/// 64-byte line, so that a sample of a 1024 x 512 grid (padded to 1024 x 1024: 20 halvings)
-/// reads five lines, the first ones shared by many samples and in cache.
+/// 64-byte line, so that a sample of a 1024 x 512 grid (padded to 1024 x 1024: 20 halvings,
+/// the first one to the padding's side never) reads five lines, the first ones shared by many
+/// samples and in cache.
 class grid_distribution {
   public:
     grid_distribution() = default;
@@ -76,12 +77,13 @@ class grid_distribution {
 
     /// The cells in the order of the walk (the halvings' choices, read as a binary number), so
     /// that a caller can keep what it reads about a cell in that order: the cells of the last
-    /// line a sample reads are then side by side, to be loaded with it. Padding included, so
-    /// the orders run to order_count().
+    /// line a sample reads are then side by side, to be loaded with it. The orders run below
+    /// order_count(), with gaps where the padding lies (none for a grid whose sides are powers
+    /// of two).
     size_t walk_order(int index) const {
         return size_t(order_x_[size_t(index % width_)] | order_y_[size_t(index / width_)]);
     }
-    size_t order_count() const { return size_t(1) << halvings_; }
+    size_t order_count() const { return order_count_; }
     /// The walk order of the first cell of the block a walk that stands before the last line
     /// ends in, and the number of its cells.
     size_t block_order(const walk& w) const {
@@ -102,6 +104,7 @@ class grid_distribution {
 
     int width_ = 0, height_ = 0;
     int halvings_ = 0;
+    size_t order_count_ = 1;
     uint64_t splits_x_ = 0;  // bit h: halving h splits the x side (else the y side)
     // groups of consecutive halvings, one line per block the group starts at; the first group
     // holds what is left over from fours, so that the largest group is a full one
