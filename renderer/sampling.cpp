@@ -82,27 +82,41 @@ grid_distribution::grid_distribution(std::span<const double> weights, int width)
 
     // The weight of every block, by its path, level by level (a map that is black everywhere is
     // split as if uniform, so that sample() still lands in a cell of the grid); blocks past
-    // blocks_at(h) are padding, of weight 0.
-    std::vector<std::vector<double>> block_weights(size_t(halvings_) + 1);
-    block_weights[size_t(halvings_)].assign(order_count_, 0.0);
-    for (int i = 0; i < width_ * height_; ++i)
-        block_weights[size_t(halvings_)][walk_order(i)] = total_ > 0 ? weights[size_t(i)] : 1.0;
+    // blocks_at(h) are padding, of weight 0. The two finest levels are summed when asked for,
+    // from the cells themselves: most of the memory, and it would be written only to be read once.
+    std::vector<int> cell_at(order_count_, -1);  // padding: -1
+    for (int i = 0; i < width_ * height_; ++i) cell_at[walk_order(i)] = i;
+    auto cell_weight = [&](size_t p) {
+        int cell = p < cell_at.size() ? cell_at[p] : -1;
+        return cell < 0 ? 0.0 : total_ > 0 ? weights[size_t(cell)] : 1.0;
+    };
+    std::vector<std::vector<double>> block_weights(size_t(std::max(halvings_ - 1, 0)));
     auto weight = [&](int h, size_t p) {
+        if (h == halvings_) return cell_weight(p);
+        if (h == halvings_ - 1) return cell_weight(2 * p) + cell_weight(2 * p + 1);
         const std::vector<double>& level = block_weights[size_t(h)];
         return p < level.size() ? level[p] : 0.0;
     };
-    for (int h = halvings_ - 1; h >= 0; --h) {
-        block_weights[size_t(h)].resize(blocks_at(h));
-        for (size_t p = 0; p < block_weights[size_t(h)].size(); ++p)
-            block_weights[size_t(h)][p] = weight(h + 1, 2 * p) + weight(h + 1, 2 * p + 1);
+    for (int h = halvings_ - 2; h >= 0; --h) {
+        std::vector<double> level(blocks_at(h));
+        for (size_t p = 0; p < level.size(); ++p) level[p] = weight(h + 1, 2 * p) + weight(h + 1, 2 * p + 1);
+        block_weights[size_t(h)] = std::move(level);
     }
-    // Top down: each block's rectangle on the integer grid, and the threshold that splits it.
+    // Top down: each block's rectangle on the integer grid and the threshold that splits it;
+    // a cell's probability is the area of its rectangle.
+    probabilities_.assign(weights.size(), 0.0f);
+    auto set_probability = [&](size_t p, uint32_t wx, uint32_t wy) {
+        int cell = p < cell_at.size() ? cell_at[p] : -1;
+        if (cell >= 0 && total_ > 0)  // a black map: nothing to sample, probability 0 everywhere
+            probabilities_[size_t(cell)] = float(double(wx) * double(wy) * 0x1p-48);
+    };
+    if (halvings_ == 0) set_probability(0, grid_side, grid_side);
     std::vector<std::pair<uint32_t, uint32_t>> sizes{{grid_side, grid_side}}, next;
     for (int h = 0, g = 0; h < halvings_; ++h) {
         if (g + 1 < int(group_first_.size()) && h == group_first_[size_t(g) + 1]) ++g;
         int depth = h - group_first_[size_t(g)];
-        bool x = (splits_x_ >> h) & 1;
-        next.resize(blocks_at(h + 1));
+        bool x = (splits_x_ >> h) & 1, last = h == halvings_ - 1;
+        next.resize(last ? 0 : blocks_at(h + 1));
         for (size_t p = 0; p < sizes.size(); ++p) {
             auto [wx, wy] = sizes[p];
             uint32_t side = x ? wx : wy;
@@ -111,18 +125,18 @@ grid_distribution::grid_distribution(std::span<const double> weights, int width)
             size_t line = group_offset_[size_t(g)] + (p >> depth);
             size_t entry = ((size_t(1) << depth) - 1) + (p & ((size_t(1) << depth) - 1));
             thresholds_[line * size_t(line_entries) + entry] = threshold;
-            next[2 * p] = x ? std::pair{threshold, wy} : std::pair{wx, threshold};
-            if (2 * p + 1 < next.size())
-                next[2 * p + 1] = x ? std::pair{wx - threshold, wy} : std::pair{wx, wy - threshold};
+            std::pair<uint32_t, uint32_t> lower = x ? std::pair{threshold, wy} : std::pair{wx, threshold};
+            std::pair<uint32_t, uint32_t> upper =
+                x ? std::pair{wx - threshold, wy} : std::pair{wx, wy - threshold};
+            if (last) {
+                set_probability(2 * p, lower.first, lower.second);
+                set_probability(2 * p + 1, upper.first, upper.second);
+                continue;
+            }
+            next[2 * p] = lower;
+            if (2 * p + 1 < next.size()) next[2 * p + 1] = upper;
         }
         sizes.swap(next);
-    }
-    // A cell's probability is the area of its rectangle.
-    probabilities_.assign(weights.size(), 0.0f);
-    if (total_ <= 0) return;  // nothing to sample: probability 0 everywhere
-    for (int i = 0; i < width_ * height_; ++i) {
-        auto [wx, wy] = sizes[walk_order(i)];
-        probabilities_[size_t(i)] = float(double(wx) * double(wy) * 0x1p-48);
     }
 }
 
