@@ -44,24 +44,25 @@ grid_distribution::grid_distribution(std::span<const double> weights, int width)
         IBLAB_CHECK(w >= 0 && std::isfinite(w));
         total_ += w;
     }
-    // The grid is padded to a square whose side is a power of two, halved across y and then x
-    // in turn: so every group of halvings (2 or 4) starts with a y halving, and descend() is one
-    // fixed sequence. A wide grid's padding (a 2:1 lat-long map's: the square's lower half) is
-    // then the upper side of the first halvings, so the cells' walk orders run low, and the
-    // tables kept in that order are no larger than the grid's own.
-    int side_log = std::max(std::countr_zero(std::bit_ceil(unsigned(width_))),
-                            std::countr_zero(std::bit_ceil(unsigned(height_))));
-    IBLAB_CHECK(side_log <= 24);  // a column and a row each get a grid step
-    halvings_ = 2 * side_log;
-    for (int h = 1; h < halvings_; h += 2) splits_x_ |= uint64_t(1) << h;
+    // The grid is padded to powers of two and halved across its longer side first, x where the
+    // sides are equal: the padding is then the upper side of halvings near the top, so the
+    // cells' walk orders run low and the tables kept in that order are hardly larger than the
+    // grid's own, for a 2:1 lat-long map as for a cube map's 1:6 stack of faces.
+    int log_width = std::countr_zero(std::bit_ceil(unsigned(width_)));
+    int log_height = std::countr_zero(std::bit_ceil(unsigned(height_)));
+    IBLAB_CHECK(log_width <= 24 && log_height <= 24);  // a column and a row each get a grid step
+    halvings_ = log_width + log_height;
+    IBLAB_CHECK(halvings_ <= 32);  // walk orders fit 32 bits
     order_x_.assign(size_t(width_), 0);
     order_y_.assign(size_t(height_), 0);
-    for (int h = 0; h < halvings_; ++h) {
-        // halving h decides bit halvings_ - 1 - h of the order, and bit side_log - 1 - h / 2 of
-        // the cell's column or row
+    for (int h = 0, lw = log_width, lh = log_height; h < halvings_; ++h) {
+        // halving h decides bit halvings_ - 1 - h of the order, and the highest bit of the
+        // column or the row not yet decided
+        bool x = lw >= lh;
+        if (x) splits_x_ |= uint64_t(1) << h;
+        int coordinate_bit = x ? --lw : --lh;
         uint32_t order_bit = uint32_t(1) << (halvings_ - 1 - h);
-        int coordinate_bit = side_log - 1 - h / 2;
-        std::vector<uint32_t>& order = (splits_x_ >> h) & 1 ? order_x_ : order_y_;
+        std::vector<uint32_t>& order = x ? order_x_ : order_y_;
         for (size_t i = 0; i < order.size(); ++i)
             if ((i >> coordinate_bit) & 1) order[i] |= order_bit;
     }
@@ -158,15 +159,17 @@ inline uint32_t halve(uint32_t threshold, uint32_t& k, uint32_t& side, uint32_t&
 
 [[gnu::always_inline]] inline void grid_distribution::descend(walk& w) const {
     const uint32_t* line = line_of(w, w.group);
-    int n = group_halvings_[size_t(w.group)];  // 2 or 4: y, x (, y, x)
+    int n = group_halvings_[size_t(w.group)];
+    uint64_t axes = splits_x_ >> group_first_[size_t(w.group)];  // bit d: halving d splits x
     // in locals, so that the chain of halvings stays in registers
     uint32_t kx = w.kx, ky = w.ky, wx = w.wx, wy = w.wy, ix = uint32_t(w.ix), iy = uint32_t(w.iy), entry = 0;
-    auto halve_y_then_x = [&] {
-        entry = 2 * entry + 1 + halve(line[entry], ky, wy, iy);
-        entry = 2 * entry + 1 + halve(line[entry], kx, wx, ix);
-    };
-    halve_y_then_x();
-    if (n == 4) halve_y_then_x();
+    for (int d = 0; d < n; ++d) {
+        uint32_t threshold = line[entry];
+        uint32_t upper = (axes >> d) & 1  // the same for every sample: well predicted
+                             ? halve(threshold, kx, wx, ix)
+                             : halve(threshold, ky, wy, iy);
+        entry = 2 * entry + 1 + upper;
+    }
     w = {kx, ky, wx, wy, int(ix), int(iy), (w.line << n) + (entry - ((uint32_t(1) << n) - 1)), w.group + 1};
 }
 

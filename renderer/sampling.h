@@ -28,16 +28,16 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
 
 /// A discrete distribution over the cells of a row-major grid proportional to non-negative
 /// weights, sampled by a hierarchical warp (Clarberg et al. 2005, "Wavelet importance
-/// sampling", section 4): the grid, padded with empty cells to a square whose side is a power
-/// of two, is halved again and again, across y and then x in turn, and at each halving the
-/// point of the unit square goes to the half it falls in, the square split between the halves
-/// in proportion to their weights. So every block of cells that a halving makes is reached
-/// from one rectangle of the unit square, and a stratified point set lands stratified on the
-/// blocks at every scale: the cells of a region of the map are near each other in u whatever
-/// the map looks like, where a marginal and conditional CDF warp hands neighbouring rows
-/// unrelated stretches of u.x (it left diffuse_sunlit's direct light 1.26x noisier per sample
-/// at 64 spp and 1.15x at 256, against the same Cycles renders in bench_cycles). What is left
-/// of u inside the cell's rectangle is returned as a point of the cell's own unit square.
+/// sampling", section 4): the grid, padded with empty cells to powers of two, is halved again
+/// and again, across its longer side first, and at each halving the point of the unit square
+/// goes to the half it falls in, the square split between the halves in proportion to their
+/// weights. So every block of cells that a halving makes is reached from one rectangle of the
+/// unit square, and a stratified point set lands stratified on the blocks at every scale: the
+/// cells of a region of the map are near each other in u whatever the map looks like, where a
+/// marginal and conditional CDF warp hands neighbouring rows unrelated stretches of u.x (it
+/// left diffuse_sunlit's direct light 1.26x noisier per sample at 64 spp and 1.15x at 256,
+/// against the same Cycles renders in bench_cycles). What is left of u inside the cell's
+/// rectangle is returned as a point of the cell's own unit square.
 ///
 /// Exactness: the rectangles are integer ones on the 2^24 x 2^24 grid of the sampler's uniform
 /// floats, each halving a threshold on that grid, so probability() is exactly the area of the
@@ -45,9 +45,8 @@ inline float power_heuristic(float pdf_a, float pdf_b) {
 /// (a cell whose weight rounds away gets probability 0, honestly reported).
 ///
 /// Layout: the thresholds of four consecutive halvings below a block (15 of them) share one
-/// 64-byte line, so that a sample of a 1024 x 512 grid (padded to 1024 x 1024: 20 halvings,
-/// the first one to the padding's side never) reads five lines, the first ones shared by many
-/// samples and in cache.
+/// 64-byte line, so that a sample of a 1024 x 512 grid (19 halvings) reads five lines, the
+/// first ones shared by many samples and in cache.
 class grid_distribution {
   public:
     grid_distribution() = default;
