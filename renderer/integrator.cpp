@@ -159,8 +159,8 @@ struct path {
     float last_pdf = 0;
     int channel = -1;  // the channel it carries, once split at a dispersive surface
     int bounce = 0;
-    vec2 u_light;                                     // this bounce's environment light sample
-    bool gathers = false;                             // the hit takes an environment sample
+    vec2 u_light;          // this bounce's environment light sample
+    bool gathers = false;  // this bounce's ray hit a surface that takes an environment sample
     env_sampler::begun_sample light_begun;            // its first step
     env_sampler::located beyond;                      // where the ray ends if it escapes
     std::optional<env_sampler::sample_result> light;  // the environment sample, at a non-delta hit
@@ -182,6 +182,7 @@ void before_trace(path& p, sampler& beauty) {
 void after_traversal(const render_context& ctx, const trace_options& options, path& p,
                      const std::optional<hit>& h) {
     if (!h) {
+        p.gathers = false;
         p.beyond = ctx.env.locate(p.r.direction);
         return;
     }
@@ -192,8 +193,8 @@ void after_traversal(const render_context& ctx, const trace_options& options, pa
 }
 
 // Then the environment sample, finished ahead of the rest of the hit's shading.
-void sample_env_light(const render_context& ctx, path& p, const std::optional<hit>& h) {
-    p.light = h && p.gathers ? ctx.env.finish_sample(p.light_begun) : std::nullopt;
+void sample_env_light(const render_context& ctx, path& p) {
+    p.light = p.gathers ? ctx.env.finish_sample(p.light_begun) : std::nullopt;
 }
 
 bool scatter(const render_context& ctx, const trace_options& options, path& p, surface s, const material& mat,
@@ -232,7 +233,7 @@ void trace_to_end(const render_context& ctx, const trace_options& options, path&
         before_trace(p, beauty);
         std::optional<hit> h = ctx.accel.intersect(p.r);
         after_traversal(ctx, options, p, h);
-        sample_env_light(ctx, p, h);
+        sample_env_light(ctx, p);
         if (!after_trace(ctx, options, p, h, beauty, aov)) break;
     }
 }
@@ -393,7 +394,7 @@ void trace_samples(const render_context& ctx, const trace_options& options,
         for (size_t i = 0; i < n; ++i)
             if (active[i]) after_traversal(ctx, options, paths[i], hits[i]);
         for (size_t i = 0; i < n; ++i)
-            if (active[i]) sample_env_light(ctx, paths[i], hits[i]);
+            if (active[i]) sample_env_light(ctx, paths[i]);
         for (size_t i = 0; i < n; ++i)
             if (active[i])
                 active[i] = after_trace(ctx, options, paths[i], hits[i], *samples[i].beauty, *samples[i].aov);
