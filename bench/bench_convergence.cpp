@@ -2,8 +2,9 @@
 // lighting of the default scene and of a diffuse scene under a sun (the default scene's meshes,
 // every material Lambertian, under scenes/env/sunset.exr, whose sun is about 6.5e3), relMSE over
 // object pixels at 16, 64, 256 and 1024 spp (each the mean of 2048 / spp renders of their own
-// seeds) against the project's own long reference, the fitted slope of log relMSE against log spp
-// (-1 for independent samples; goal: steeper than -1.2), and relMSE x seconds (lower is more
+// seeds, and at least 8) against the project's own long reference, the fitted slope of log relMSE
+// against log spp (-1 for independent samples; goal: steeper than -1.2) with its standard error
+// from the spread of the renders' relMSEs at each level, and relMSE x seconds (lower is more
 // efficient).
 //
 // The reference is two independent renders of REF_SPP / 2 each (other seeds), cached under the
@@ -14,6 +15,7 @@
 // Environment: BENCH_CONVERGENCE_SIZE=WxH (default 128x96), BENCH_CONVERGENCE_REF_SPP (8192).
 #include <fmt/core.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -26,7 +28,8 @@ namespace {
 using namespace iblab;
 
 constexpr double relmse_epsilon = 0.01;  // compare's: mean (t - r)^2 / (r^2 + 0.01)
-constexpr int samples_per_level = 2048;  // each level: 2048 / spp renders of spp samples
+constexpr int samples_per_level = 2048;  // each level: 2048 / spp renders of spp samples,
+constexpr int min_renders = 8;           // and at least 8, so that the spread between them is known
 
 struct bench_scene {
     std::string name;
@@ -90,14 +93,41 @@ double relmse(const image& a, const image& b, const image& reference, const std:
     return count ? sum / double(count) : 0;
 }
 
-// Least-squares slope of log y against log x.
-double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
-    double n = double(x.size()), sx = 0, sy = 0, sxx = 0, sxy = 0;
+// Least-squares slope of log y against log x, and its standard error when each y[i] has the
+// standard error y_error[i]: the slope is sum_i w_i log y_i with w_i = (log x_i - mean) /
+// sum_j (log x_j - mean)^2, and log y_i's error is about y_error[i] / y[i].
+struct slope_fit {
+    double slope = 0, standard_error = 0;
+};
+slope_fit log_log_slope(const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& y_error) {
+    double mean = 0;
+    for (double v : x) mean += std::log(v) / double(x.size());
+    double sxx = 0;
+    for (double v : x) sxx += (std::log(v) - mean) * (std::log(v) - mean);
+    slope_fit fit;
+    double variance = 0;
     for (size_t i = 0; i < x.size(); ++i) {
-        double lx = std::log(x[i]), ly = std::log(y[i]);
-        sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+        double w = (std::log(x[i]) - mean) / sxx;
+        fit.slope += w * std::log(y[i]);
+        variance += w * w * (y_error[i] / y[i]) * (y_error[i] / y[i]);
     }
-    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    fit.standard_error = std::sqrt(variance);
+    return fit;
+}
+
+// The mean of values and the standard error of that mean.
+struct mean_error {
+    double mean = 0, standard_error = 0;
+};
+mean_error mean_and_error(const std::vector<double>& values) {
+    mean_error m;
+    for (double v : values) m.mean += v / double(values.size());
+    double squares = 0;
+    for (double v : values) squares += (v - m.mean) * (v - m.mean);
+    if (values.size() > 1)
+        m.standard_error = std::sqrt(squares / double(values.size() - 1) / double(values.size()));
+    return m;
 }
 
 void run(const bench_scene& b, int ref_spp) {
@@ -121,14 +151,14 @@ void run(const bench_scene& b, int ref_spp) {
         std::vector<bool> mask;
         size_t pixels = 0;
         double floor = 0;
-        std::vector<double> errors;  // per level
+        std::vector<double> errors, standard_errors;  // per level
     };
     std::vector<mesh_pixels> meshes;
     std::vector<int> done;
     for (const mesh& m : b.s.meshes) {
         if (std::find(done.begin(), done.end(), m.gltf_mesh) != done.end()) continue;
         done.push_back(m.gltf_mesh);
-        mesh_pixels own{m.name, std::vector<bool>(mask.size()), 0, 0, {}};
+        mesh_pixels own{m.name, std::vector<bool>(mask.size()), 0, 0, {}, {}};
         for (size_t p = 0; p < own.mask.size(); ++p)
             own.pixels += own.mask[p] = ids.data[p] == float(m.gltf_mesh);
         if (own.pixels == 0) continue;
@@ -136,43 +166,57 @@ void run(const bench_scene& b, int ref_spp) {
         meshes.push_back(std::move(own));
     }
 
-    fmt::print("{:>6} {:>8} {:>12} {:>12} {:>10} {:>14} {:>10}\n", "spp", "renders", "relMSE", "corrected",
-               "seconds", "relMSE x s", "fall x");
-    std::vector<double> spps, errors;
+    fmt::print("{:>6} {:>8} {:>12} {:>12} {:>10} {:>10} {:>14} {:>10}\n", "spp", "renders", "relMSE",
+               "corrected", "+-", "seconds", "relMSE x s", "fall x");
+    std::vector<double> spps, errors, standard_errors;
     double previous = 0;
     for (int spp : {16, 64, 256, 1024}) {
         // Every level averages the relMSE of 2048 / spp independent renders: the same cost, and
         // about the same noise, at each level. With one render per level, the rough gold's
         // relMSE at 16 spp differed 1.6x between two samplers that 8 seeds each put 6% apart.
-        int renders = samples_per_level / spp;
-        double raw = 0, seconds = 0;
-        std::vector<double> own_raw(meshes.size(), 0);
+        // At least 8: with the 2 renders of 1024 spp that 2048 / spp gives, the slope moved by
+        // about 0.01 between runs, as much as it was meant to tell apart.
+        int renders = std::max(samples_per_level / spp, min_renders);
+        double seconds = 0;
+        std::vector<double> raw;
+        std::vector<std::vector<double>> own_raw(meshes.size());
         for (int k = 0; k < renders; ++k) {
             render_result r = render_direct(b.s, accel, spp, 7 + uint64_t(spp) + 7919 * uint64_t(k), false);
             seconds += r.seconds - r.setup_seconds;
-            raw += relmse(r.beauty, reference, reference, mask);
+            raw.push_back(relmse(r.beauty, reference, reference, mask));
             for (size_t m = 0; m < meshes.size(); ++m)
-                own_raw[m] += relmse(r.beauty, reference, reference, meshes[m].mask);
+                own_raw[m].push_back(relmse(r.beauty, reference, reference, meshes[m].mask));
         }
-        raw /= renders, seconds /= renders;
-        double corrected = raw - floor;
-        fmt::print("{:>6} {:>8} {:>12.4e} {:>12.4e} {:>10.3f} {:>14.4e} {:>10}\n", spp, renders, raw,
-                   corrected, seconds, corrected * seconds,
+        seconds /= renders;
+        mean_error level = mean_and_error(raw);
+        double corrected = level.mean - floor;
+        fmt::print("{:>6} {:>8} {:>12.4e} {:>12.4e} {:>10.2e} {:>10.3f} {:>14.4e} {:>10}\n", spp, renders,
+                   level.mean, corrected, level.standard_error, seconds, corrected * seconds,
                    previous > 0 ? fmt::format("{:.2f}", previous / corrected) : "");
         std::fflush(stdout);
         previous = corrected;
         spps.push_back(spp);
         errors.push_back(std::max(corrected, 1e-30));
-        for (size_t m = 0; m < meshes.size(); ++m)
-            meshes[m].errors.push_back(std::max(own_raw[m] / renders - meshes[m].floor, 1e-30));
+        standard_errors.push_back(level.standard_error);
+        for (size_t m = 0; m < meshes.size(); ++m) {
+            mean_error own = mean_and_error(own_raw[m]);
+            meshes[m].errors.push_back(std::max(own.mean - meshes[m].floor, 1e-30));
+            meshes[m].standard_errors.push_back(own.standard_error);
+        }
     }
-    fmt::print("slope of log relMSE vs log spp: {:.3f} (corrected), goal: steeper than -1.2\n",
-               log_log_slope(spps, errors));
+    slope_fit fit = log_log_slope(spps, errors, standard_errors);
+    fmt::print(
+        "slope of log relMSE vs log spp: {:.3f} +- {:.3f} (corrected; +- one standard error from the "
+        "renders' spread), goal: steeper than -1.2\n",
+        fit.slope, fit.standard_error);
 
-    fmt::print("{:>16} {:>8} {:>12} {:>12} {:>8}\n", "mesh", "pixels", "relMSE 16", "relMSE 1024", "slope");
-    for (const mesh_pixels& m : meshes)
-        fmt::print("{:>16} {:>8} {:>12.4e} {:>12.4e} {:>8.3f}\n", m.name, m.pixels, m.errors.front(),
-                   m.errors.back(), log_log_slope(spps, m.errors));
+    fmt::print("{:>16} {:>8} {:>12} {:>12} {:>8} {:>8}\n", "mesh", "pixels", "relMSE 16", "relMSE 1024",
+               "slope", "+-");
+    for (const mesh_pixels& m : meshes) {
+        slope_fit own = log_log_slope(spps, m.errors, m.standard_errors);
+        fmt::print("{:>16} {:>8} {:>12.4e} {:>12.4e} {:>8.3f} {:>8.3f}\n", m.name, m.pixels, m.errors.front(),
+                   m.errors.back(), own.slope, own.standard_error);
+    }
 }
 
 }  // namespace
