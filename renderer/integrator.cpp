@@ -159,28 +159,27 @@ struct path {
     float last_pdf = 0;
     int channel = -1;  // the channel it carries, once split at a dispersive surface
     int bounce = 0;
-    vec2 u_light;          // this bounce's environment light sample
     bool gathers = false;  // this bounce's ray hit a surface that takes an environment sample
     env_sampler::begun_sample light_begun;            // its first step
     env_sampler::located beyond;                      // where the ray ends if it escapes
     std::optional<env_sampler::sample_result> light;  // the environment sample, at a non-delta hit
 };
 
-// The first half of a bounce, before its ray is traced.
-void before_trace(path& p, sampler& beauty) {
-    // A surface seen in mirrors or glass: its light sample is stratified with the film point
-    // (rng.h says why and where else).
+// The bounce's environment light sample. A surface seen in mirrors or glass: stratified with the
+// film point (rng.h says why and where else).
+vec2 light_draw(const path& p, const sampler& beauty) {
     int draw = sample_dimension::light(p.bounce);
-    p.u_light = p.bounce > 0 && p.seen_from_camera && draw < sampler::stratified_draws
-                    ? beauty.film_joint_draw2d(draw)
-                    : beauty.draw2d(draw);
-    ++p.result.rays;
+    return p.bounce > 0 && p.seen_from_camera && draw < sampler::stratified_draws
+               ? beauty.film_joint_draw2d(draw)
+               : beauty.draw2d(draw);
 }
 
 // Between traversal and shading: starts loading what the shading of the bounce reads, and
-// begins the environment sample of a hit that gathers light.
+// begins the environment sample of a hit that gathers light. The draws of a bounce are made
+// only where they are used, here and in scatter: each is a function of its dimension alone, so
+// that one left out shifts nothing (most rays end in the environment or on mirrors and glass).
 void after_traversal(const render_context& ctx, const trace_options& options, path& p,
-                     const std::optional<hit>& h) {
+                     const std::optional<hit>& h, const sampler& beauty) {
     if (!h) {
         p.gathers = false;
         p.beyond = ctx.env.locate(p.r.direction);
@@ -188,7 +187,7 @@ void after_traversal(const render_context& ctx, const trace_options& options, pa
     }
     const material& mat = ctx.s.materials[size_t(ctx.s.meshes[size_t(h->mesh)].material)];
     p.gathers = !is_delta(mat) && p.bounce < options.max_depth && options.light != light_sampling::bsdf;
-    if (p.gathers) p.light_begun = ctx.env.begin_sample(p.u_light);
+    if (p.gathers) p.light_begun = ctx.env.begin_sample(light_draw(p, beauty));
     prefetch(&ctx.s.meshes[size_t(h->mesh)].triangles[size_t(h->triangle)]);
 }
 
@@ -230,9 +229,9 @@ bool after_trace(const render_context& ctx, const trace_options& options, path& 
 void trace_to_end(const render_context& ctx, const trace_options& options, path& p, sampler& beauty,
                   sampler& aov) {
     for (;;) {
-        before_trace(p, beauty);
+        ++p.result.rays;
         std::optional<hit> h = ctx.accel.intersect(p.r);
-        after_traversal(ctx, options, p, h);
+        after_traversal(ctx, options, p, h, beauty);
         sample_env_light(ctx, p);
         if (!after_trace(ctx, options, p, h, beauty, aov)) break;
     }
@@ -315,12 +314,17 @@ bool scatter(const render_context& ctx, const trace_options& options, path& p, s
     bool delta = is_delta(mat);
     if (!delta)
         result.radiance += p.throughput * direct_light(ctx, options.light, s, wo, p.light, result.rays);
-    // A glossy lobe seen from the camera turns with the film point: its draw is stratified with
-    // it (rng.h).
-    vec2 u_bsdf = mat.type == material_type::glossy && p.bounce == 0
+    // The direction's draw, for the surfaces that sample a lobe (a glossy one seen from the camera
+    // turns with the film point: its draw is stratified with it, rng.h); the lobe's, for glass,
+    // and the roulette's.
+    vec2 u_bsdf = delta ? vec2{}
+                  : mat.type == material_type::glossy && p.bounce == 0
                       ? beauty.film_joint_draw2d(sample_dimension::bsdf(0))
                       : beauty.draw2d(sample_dimension::bsdf(p.bounce));
-    vec2 u_lobe_roulette = beauty.draw2d(sample_dimension::lobe_and_roulette(p.bounce));
+    bool roulette = options.integrator == integrator_type::path && p.bounce >= 3;
+    vec2 u_lobe_roulette = mat.type == material_type::dielectric || roulette
+                               ? beauty.draw2d(sample_dimension::lobe_and_roulette(p.bounce))
+                               : vec2{};
     float branch_weight = 1;
     if (mat.type == material_type::dielectric && p.bounce == 0) {
         branch_weight = split_off_reflection(ctx, options, p, s, wo, beauty, aov);
@@ -342,7 +346,7 @@ bool scatter(const render_context& ctx, const trace_options& options, path& p, s
     }
     follow(p, s, *bs);
 
-    if (options.integrator == integrator_type::path && p.bounce >= 3) {
+    if (roulette) {
         // Russian roulette, weighted by the survival probability: the square root of the
         // throughput (as Cycles), so that paths are cut later than in proportion to it, and never
         // a path whose throughput is 1 or more (glass, a mirror: max_depth ends those). The
@@ -385,14 +389,14 @@ void trace_samples(const render_context& ctx, const trace_options& options,
         size_t live = 0;
         for (size_t i = 0; i < n; ++i)
             if (active[i]) {
-                before_trace(paths[i], *samples[i].beauty);
+                ++paths[i].result.rays;
                 rays[i] = paths[i].r;
                 ++live;
             }
         if (live == 0) break;
         ctx.accel.intersect(std::span(rays).first(n), std::span(active).first(n), hits, coherent);
         for (size_t i = 0; i < n; ++i)
-            if (active[i]) after_traversal(ctx, options, paths[i], hits[i]);
+            if (active[i]) after_traversal(ctx, options, paths[i], hits[i], *samples[i].beauty);
         for (size_t i = 0; i < n; ++i)
             if (active[i]) sample_env_light(ctx, paths[i]);
         for (size_t i = 0; i < n; ++i)
