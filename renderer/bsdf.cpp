@@ -163,7 +163,7 @@ std::optional<bsdf_sample> bsdf_sample_direction(const surface& s, vec3 wo, vec2
             std::optional<vec3> wi = refract(wo, n, eta);
             if (!wi || same_side(wo, *wi, s.ng)) return std::nullopt;
             // Radiance is compressed by (n1 / n2)^2 crossing into the denser medium.
-            return bsdf_sample{normalize(*wi), s.base_color * (eta * eta), 0, true};
+            return bsdf_sample{normalize(*wi), s.base_color * (eta * eta), 0, true, eta * eta};
         }
     }
     return std::nullopt;

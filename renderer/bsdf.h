@@ -30,6 +30,9 @@ struct bsdf_sample {
     vec3 weight;  // f |cos| / pdf (for delta lobes: the reflectance or transmittance)
     float pdf;    // solid angle; 0 for a delta lobe
     bool delta;
+    // The part of weight that is radiance's compression across a refraction, (n1 / n2)^2 (1 for
+    // any other lobe): a path through a closed object undoes it on the way out.
+    float compression = 1;
 };
 
 /// f(wo, wi) |ns . wi|; zero for delta lobes.

@@ -109,6 +109,10 @@ void first_hit_estimates(const render_context& ctx, const trace_options& options
 
 }  // namespace
 
+float roulette_survival(vec3 throughput, float compression) {
+    return std::min(std::sqrt(max_component(throughput) / compression), 1.0f);
+}
+
 ray spawn_ray(vec3 p, vec3 ng, vec3 dir, float tmax) {
     float offset = 1e-5f * (1 + max_abs_component(p));
     return {p + ng * (dot(dir, ng) > 0 ? offset : -offset), dir, tmax};
@@ -159,7 +163,8 @@ struct path {
     float last_pdf = 0;
     int channel = -1;  // the channel it carries, once split at a dispersive surface
     int bounce = 0;
-    bool gathers = false;  // this bounce's ray hit a surface that takes an environment sample
+    float compression = 1;  // of the throughput: radiance's across the refractions so far
+    bool gathers = false;   // this bounce's ray hit a surface that takes an environment sample
     env_sampler::begun_sample light_begun;            // its first step
     env_sampler::located beyond;                      // where the ray ends if it escapes
     std::optional<env_sampler::sample_result> light;  // the environment sample, at a non-delta hit
@@ -251,6 +256,7 @@ void add_branch(path& p, const path& branch) {
 
 // The next ray of the path, along the direction its BSDF sampled at s.
 void follow(path& p, const surface& s, const bsdf_sample& bs) {
+    p.compression *= bs.compression;
     p.after_delta = bs.delta;
     p.seen_from_camera = p.seen_from_camera && bs.delta;
     p.last_pdf = bs.pdf;
@@ -347,12 +353,10 @@ bool scatter(const render_context& ctx, const trace_options& options, path& p, s
     follow(p, s, *bs);
 
     if (roulette) {
-        // Russian roulette, weighted by the survival probability: the square root of the
-        // throughput (as Cycles), so that paths are cut later than in proportion to it, and never
-        // a path whose throughput is 1 or more (glass, a mirror: max_depth ends those). The
-        // former min(throughput, 0.95) cost 3.5-12% more variance per sample for 0.3-1.8% fewer
-        // rays (glass_sphere, default, diffuse_sunlit, mirror_suzanne; 160x120 at 64 and 256 spp).
-        float survive = std::min(std::sqrt(max_component(p.throughput)), 1.0f);
+        // Russian roulette, weighted by the survival probability (roulette_survival). The former
+        // min(throughput, 0.95) cost 3.5-12% more variance per sample for 0.3-1.8% fewer rays
+        // (glass_sphere, default, diffuse_sunlit, mirror_suzanne; 160x120 at 64 and 256 spp).
+        float survive = roulette_survival(p.throughput, p.compression);
         if (u_lobe_roulette.y >= survive) return false;
         p.throughput = p.throughput / survive;
     }

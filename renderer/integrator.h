@@ -77,6 +77,15 @@ struct camera_sample {
 void trace_samples(const render_context& ctx, const trace_options& options,
                    std::span<const camera_sample> samples, std::span<sample_result> results);
 
+/// Russian roulette's survival probability for a path of this throughput, of which `compression`
+/// is radiance's compression across the refractions it took (bsdf_sample::compression): the
+/// square root of the rest (as Cycles), so that paths are cut later than in proportion to it, and
+/// never a path whose throughput is 1 or more. Not from the whole throughput: inside glass it is
+/// (n1 / n2)^2 = 0.44 of what it is outside, which the way out undoes, and the roulette cut a
+/// third of the paths inside every glass object (survival sqrt(0.44) = 0.67): glass_bunny `path`
+/// was 1.8x noisier per sample on the bunny, 1.2x on the floor (160x120, 64 spp, 6 seeds).
+float roulette_survival(vec3 throughput, float compression);
+
 /// The hit point as the BSDF sees it; normals face wo except for a dielectric.
 surface make_surface(const scene& s, const hit& h, vec3 wo);
 

@@ -467,6 +467,7 @@ void expect_dielectric_samples(const dielectric_case& c, uint64_t seed) {
             ASSERT_NEAR(wi.y, -wo.y, 1e-6f);
             ASSERT_NEAR(wi.z, wo.z, 1e-6f);
             for (int k = 0; k < 3; ++k) ASSERT_EQ(sample->weight[k], 1.0f);
+            ASSERT_EQ(sample->compression, 1.0f);
         } else {
             // Snell: n1 sin i = n2 sin t; across the interface, on the far side of the normal.
             ASSERT_FALSE(total_internal_reflection);
@@ -476,6 +477,8 @@ void expect_dielectric_samples(const dielectric_case& c, uint64_t seed) {
             ASSERT_NEAR(wi.y, 0, 1e-6f);
             // Radiance is scaled by (n_wo / n_wi)^2 = eta^2 on crossing (pbrt-v4, 9.5.2).
             for (int k = 0; k < 3; ++k) ASSERT_NEAR(sample->weight[k], s.base_color[k] * eta * eta, 1e-6f);
+            // ... and that factor alone is the sample's compression, which the roulette leaves out.
+            ASSERT_NEAR(sample->compression, eta * eta, 1e-6f);
         }
     }
     if (total_internal_reflection) {

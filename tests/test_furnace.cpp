@@ -303,6 +303,20 @@ TEST(integrators, a_camera_ray_on_glass_carries_both_its_reflection_and_its_refr
     }
 }
 
+TEST(integrators, the_roulette_spares_paths_inside_glass) {
+    // Inside glass a path's throughput is (n1 / n2)^2 = 1 / 1.5^2 of what it was outside, which
+    // its way out undoes: it survives as surely as outside, where a throughput of 1 always does.
+    float inside = 1 / (1.5f * 1.5f);
+    EXPECT_EQ(roulette_survival(vec3(inside), inside), 1.0f);
+    EXPECT_EQ(roulette_survival(vec3(1), 1), 1.0f);
+    // What is left after the compression is taken out decides: a floor of albedo 0.64 seen
+    // through the glass survives with sqrt(0.64), as it would without the glass.
+    EXPECT_FLOAT_EQ(roulette_survival(vec3(0.64f * inside, 0.1f, 0.2f), inside), 0.8f);
+    EXPECT_FLOAT_EQ(roulette_survival(vec3(0.64f, 0.1f, 0.2f), 1), 0.8f);
+    // Out of the glass again, the compression undone: as if it had never been in.
+    EXPECT_FLOAT_EQ(roulette_survival(vec3(0.25f), inside * 1.5f * 1.5f), 0.5f);
+}
+
 TEST(integrators, interreflection_is_what_path_adds_to_direct) {
     // A Lambertian sphere resting on a Lambertian floor: near the contact the floor sees the
     // sphere, which is dark to `direct` but lit to `path`.
