@@ -204,14 +204,17 @@ std::vector<named_mask> mesh_masks(const scene& s, const image& mesh_ids) {
 }
 
 // Where the renderers' references differ: over the object pixels, then per mesh and at the edges.
-void check_agreement(const halves& iblab_ref, const halves& cycles_ref, const std::vector<named_mask>& meshes,
-                     const pixel_mask& objects) {
+// Prints the agreement over the object pixels and per mesh; returns the object pixels'.
+bench::agreement check_agreement(const halves& iblab_ref, const halves& cycles_ref,
+                                 const std::vector<named_mask>& meshes, const pixel_mask& objects) {
     fmt::print("agreement, iblab's reference against Cycles' (relMSE units):\n");
-    print_agreement("object pixels",
-                    bench::references_agree(iblab_ref.a, iblab_ref.b, cycles_ref.a, cycles_ref.b, objects));
+    bench::agreement all =
+        bench::references_agree(iblab_ref.a, iblab_ref.b, cycles_ref.a, cycles_ref.b, objects);
+    print_agreement("object pixels", all);
     for (const named_mask& m : meshes)
         print_agreement(
             m.name, bench::references_agree(iblab_ref.a, iblab_ref.b, cycles_ref.a, cycles_ref.b, m.mask));
+    return all;
 }
 
 struct measurement {
@@ -244,7 +247,7 @@ void run(const settings& set, const std::string& card, integrator_type integrato
             render_cycles(set, card, integrator, set.check_spp / 2, seed, tmp);
         });
     std::vector<named_mask> meshes = mesh_masks(s, mesh_ids);
-    check_agreement(ref, cycles_ref, meshes, objects);
+    bench::agreement agreement = check_agreement(ref, cycles_ref, meshes, objects);
 
     // [renderer][spp index]
     std::array<std::array<measurement, timed_spps.size()>, 2> m;
@@ -299,6 +302,19 @@ void run(const settings& set, const std::string& card, integrator_type integrato
             "efficiency iblab/Cycles {:.3f}, by CPU time {:.3f} (goal >= 2)\n",
             timed_spps[k], bench::median(error_ratio), bench::median(speed_ratio),
             bench::median(efficiency_ratio), bench::median(cpu_efficiency_ratio));
+        // Where the two renderers differ, Cycles' relMSE against iblab's reference holds the
+        // difference besides its noise, and flatters iblab's per-sample ratio: the same without it.
+        if (agreement.within_noise()) continue;
+        std::vector<double> noise_ratio;
+        for (size_t r = 0; r < size_t(set.reps); ++r)
+            if (m[1][k].relmse[r] > agreement.difference)
+                noise_ratio.push_back(m[0][k].relmse[r] / (m[1][k].relmse[r] - agreement.difference));
+        fmt::print(
+            "{:>4} spp: the references differ by {:.3e}; with it taken out of Cycles' relMSE, iblab/Cycles "
+            "relMSE per sample {}\n",
+            timed_spps[k], agreement.difference,
+            noise_ratio.size() == size_t(set.reps) ? fmt::format("{:.3f}", bench::median(noise_ratio))
+                                                   : std::string("n/a (the difference is most of it)"));
     }
     // Where the per-sample error differs
     std::string by_mesh;
