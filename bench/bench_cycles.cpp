@@ -14,7 +14,9 @@
 //   difference with both references' noise taken out, against 3 standard errors);
 // - REPS repetitions of iblab and Cycles at 64 and 256 spp, interleaved (the order swaps every
 //   repetition) so that a noisy machine treats both alike; each figure is a median, each ratio
-//   the median of the per-repetition ratios.
+//   the median of the per-repetition ratios. Where the references differ beyond their noise, that
+//   difference is part of Cycles' relMSE against iblab's reference: the per-sample ratio is also
+//   given with it taken out.
 // Seconds: iblab's BVH build and render call (environment sampler, every sample); Cycles' render
 // call (scene sync, BVH, the world's importance map, every sample). Neither counts loading the
 // scene or writing the image. Both use every core. On a shared machine the wall time depends on
