@@ -205,8 +205,8 @@ std::vector<named_mask> mesh_masks(const scene& s, const image& mesh_ids) {
     return out;
 }
 
-// Where the renderers' references differ: over the object pixels, then per mesh and at the edges.
-// Prints the agreement over the object pixels and per mesh; returns the object pixels'.
+// Where the renderers' references differ: printed over the object pixels, then per mesh and at
+// the edges; the object pixels' agreement is returned.
 bench::agreement check_agreement(const halves& iblab_ref, const halves& cycles_ref,
                                  const std::vector<named_mask>& meshes, const pixel_mask& objects) {
     fmt::print("agreement, iblab's reference against Cycles' (relMSE units):\n");
