@@ -60,7 +60,7 @@ BENCHMARK(ao_bake_vs_bare_occlusion)
 }  // namespace
 
 int main(int argc, char** argv) {
-    benchmark::AddCustomContext("cpu_model", bench::cpu_model());
+    benchmark::AddCustomContext("cpu_model", cpu_model());
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     if (f.rates.rates.empty()) return 0;
     size_t vertices = 0;
     for (const mesh& m : f.s.meshes) vertices += m.positions.size();
-    fmt::print("\n{}: AO bake of every mesh, {} vertices x {} rays: {} occlusion rays\n", bench::cpu_model(),
+    fmt::print("\n{}: AO bake of every mesh, {} vertices x {} rays: {} occlusion rays\n", cpu_model(),
                vertices, f.options.rays, f.rays.count);
     f.rates.print("AO bake", "bare rtcOccluded1", "");
     return 0;

@@ -9,25 +9,14 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "renderer/bvh.h"
+#include "renderer/cpu_model.h"
 #include "renderer/stopwatch.h"
 
 namespace iblab::bench {
-
-/// The CPU's model name (lscpu's "Model name", from /proc/cpuinfo), printed beside every figure.
-inline std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    for (std::string line; std::getline(in, line);)
-        if (line.rfind("model name", 0) == 0) {
-            size_t colon = line.find(':');
-            if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
-        }
-    return "unknown CPU";
-}
 
 /// The scene a benchmark runs on: BENCH_SCENE=CARD, or the bundled default scene.
 inline std::string scene_path() {

@@ -225,7 +225,7 @@ int main() {
     int width = 128, height = 96, ref_spp = 8192;
     if (const char* size = getenv("BENCH_CONVERGENCE_SIZE")) std::sscanf(size, "%dx%d", &width, &height);
     if (const char* spp = getenv("BENCH_CONVERGENCE_REF_SPP")) ref_spp = std::max(2, std::atoi(spp));
-    fmt::print("bench_convergence on {}\n", bench::cpu_model());
+    fmt::print("bench_convergence on {}\n", cpu_model());
     std::vector<bench_scene> scenes;
     scenes.push_back(
         {"default", load_scene({std::string(IBLAB_SCENES) + "/default.json", "", width, height})});

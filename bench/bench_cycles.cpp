@@ -369,8 +369,8 @@ int main() {
     fmt::print(
         "bench_cycles on {} ({} threads), {} Cycles on the CPU, reference 2 x {} spp, Cycles' check "
         "2 x {} spp, {} repetitions\n",
-        bench::cpu_model(), std::thread::hardware_concurrency(), blender_version(set.blender),
-        set.ref_spp / 2, set.check_spp / 2, set.reps);
+        cpu_model(), std::thread::hardware_concurrency(), blender_version(set.blender), set.ref_spp / 2,
+        set.check_spp / 2, set.reps);
     try {
         for (const std::string& card : set.cards)
             for (integrator_type integrator : {integrator_type::path, integrator_type::direct})

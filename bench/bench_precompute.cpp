@@ -98,11 +98,11 @@ BENCHMARK(approx_frame_640x480)->Unit(benchmark::kMillisecond)->Repetitions(5)->
 
 int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
-    benchmark::AddCustomContext("cpu_model", bench::cpu_model());
+    benchmark::AddCustomContext("cpu_model", cpu_model());
     fmt::print(
         "bench_precompute on {}; goals: SH projection <= 10 ms, convolution <= 2 s, glossy prefilter "
         "<= 1 s, frame <= 30 ms\n",
-        bench::cpu_model());
+        cpu_model());
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;

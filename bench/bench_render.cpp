@@ -95,7 +95,7 @@ BENCHMARK(path_tracer_vs_bare_traversal_small_map)
 }  // namespace
 
 int main(int argc, char** argv) {
-    benchmark::AddCustomContext("cpu_model", bench::cpu_model());
+    benchmark::AddCustomContext("cpu_model", cpu_model());
     std::vector<char*> args(argv, argv + argc);
     std::string interleave = "--benchmark_enable_random_interleaving=true";
     args.insert(args.begin() + 1, interleave.data());  // a flag given later overrides it
@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
     const fixture& f = full ? *full : *small;
     size_t triangles = 0;
     for (const mesh& m : f.s.meshes) triangles += m.triangles.size();
-    fmt::print("\n{}: {}, {}x{}, {} spp: {} rays per render, {} triangles\n", bench::cpu_model(),
+    fmt::print("\n{}: {}, {}x{}, {} spp: {} rays per render, {} triangles\n", cpu_model(),
                bench::scene_path(), f.s.film.width, f.s.film.height, f.options.spp, f.rays.count, triangles);
     if (full) {
         fmt::print("with its {}x{} map:\n", full->s.env.width, full->s.env.height);

@@ -6,26 +6,18 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 
+#include "renderer/cpu_model.h"
 #include "renderer/error.h"
 
 namespace iblab {
 
 namespace {
 
-// lscpu's "Model name" is /proc/cpuinfo's "model name".
+// The CPU and the threads used.
 std::string cpu_name() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line, name = "unknown CPU";
-    while (std::getline(in, line))
-        if (line.starts_with("model name")) {
-            size_t colon = line.find(':');
-            if (colon != std::string::npos) name = line.substr(line.find_first_not_of(" \t", colon + 1));
-            break;
-        }
-    return fmt::format("{} ({} threads)", name, std::thread::hardware_concurrency());
+    return fmt::format("{}, {} threads", cpu_model(), std::thread::hardware_concurrency());
 }
 
 }  // namespace

@@ -57,7 +57,7 @@ struct scene_study {
 };
 
 struct study_result {
-    std::string cpu;  // lscpu's model name and the threads used
+    std::string cpu;  // cpu_model() and the threads used
     study_budget budget;
     std::vector<scene_study> scenes;
     std::vector<study_sweep> sweeps;  // those the scenes' materials call for (study_sweep_table)
