@@ -45,18 +45,23 @@ struct bvh::impl {
         return hit{rh.ray.tfar, int(rh.hit.geomID), int(rh.hit.primID), rh.hit.u, rh.hit.v};
     }
 
-    void intersect16(std::span<const ray> rays, std::span<const bool> active,
-                     std::span<std::optional<hit>> hits, bool coherent) const {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        context.flags =
-            coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        alignas(64) int valid[16];
-        alignas(64) RTCRayHit16 rh;
-        for (size_t k = 0; k < 16; ++k) {
-            bool on = k < rays.size() && active[k];
+    // The widest packet Embree traverses natively on this CPU: 16 with AVX-512, 8 with AVX2 (and
+    // AVX), 4 with SSE, else 1. A wider packet than that is emulated, and slowly: on a Zen 2 EPYC
+    // (AVX2) rtcIntersect16 made the default scene's render 20% slower than two rtcIntersect8.
+    int packet_width = 1;
+
+    template <int N, class RayHitN>
+    void intersect_lanes(std::span<const ray> rays, std::span<const bool> active, size_t first,
+                         std::span<std::optional<hit>> hits, RTCIntersectContext& context) const {
+        alignas(64) int valid[N];
+        alignas(64) RayHitN rh;
+        bool any = false;
+        for (size_t k = 0; k < size_t(N); ++k) {
+            size_t lane = first + k;
+            bool on = lane < rays.size() && active[lane];
+            any = any || on;
             valid[k] = on ? -1 : 0;
-            ray r = on ? rays[k] : ray{};
+            ray r = on ? rays[lane] : ray{};
             rh.ray.org_x[k] = r.origin.x, rh.ray.org_y[k] = r.origin.y, rh.ray.org_z[k] = r.origin.z;
             rh.ray.dir_x[k] = r.direction.x, rh.ray.dir_y[k] = r.direction.y, rh.ray.dir_z[k] = r.direction.z;
             rh.ray.tnear[k] = 0;
@@ -68,14 +73,36 @@ struct bvh::impl {
             rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
             rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
         }
-        rtcIntersect16(valid, scene, &context, &rh);
-        for (size_t k = 0; k < rays.size(); ++k) {
-            if (!active[k]) continue;
+        if (!any) return;
+        if constexpr (N == 16) rtcIntersect16(valid, scene, &context, &rh);
+        if constexpr (N == 8) rtcIntersect8(valid, scene, &context, &rh);
+        if constexpr (N == 4) rtcIntersect4(valid, scene, &context, &rh);
+        for (size_t k = 0; k < size_t(N) && first + k < rays.size(); ++k) {
+            size_t lane = first + k;
+            if (!active[lane]) continue;
             if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID)
-                hits[k] = std::nullopt;
+                hits[lane] = std::nullopt;
             else
-                hits[k] = hit{rh.ray.tfar[k], int(rh.hit.geomID[k]), int(rh.hit.primID[k]), rh.hit.u[k],
-                              rh.hit.v[k]};
+                hits[lane] = hit{rh.ray.tfar[k], int(rh.hit.geomID[k]), int(rh.hit.primID[k]), rh.hit.u[k],
+                                 rh.hit.v[k]};
+        }
+    }
+
+    // Up to 16 rays in packets of the native width.
+    void intersect_packet(std::span<const ray> rays, std::span<const bool> active,
+                          std::span<std::optional<hit>> hits, bool coherent) const {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        context.flags =
+            coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+        for (size_t first = 0; first < rays.size(); first += size_t(packet_width)) {
+            switch (packet_width) {
+                case 16: intersect_lanes<16, RTCRayHit16>(rays, active, first, hits, context); break;
+                case 8: intersect_lanes<8, RTCRayHit8>(rays, active, first, hits, context); break;
+                case 4: intersect_lanes<4, RTCRayHit4>(rays, active, first, hits, context); break;
+                default:
+                    if (active[first]) hits[first] = intersect(rays[first]);
+            }
         }
     }
 
@@ -94,6 +121,13 @@ bvh::bvh(const scene& s) : impl_(std::make_unique<impl>()) {
         throw error("embree",
                     fmt::format("cannot create a device (error {})", int(rtcGetDeviceError(nullptr))));
     rtcSetDeviceErrorFunction(impl_->device, embree_error, nullptr);
+    for (auto [width, property] : {std::pair{16, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED},
+                                   std::pair{8, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED},
+                                   std::pair{4, RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED}})
+        if (rtcGetDeviceProperty(impl_->device, property) > 0) {
+            impl_->packet_width = width;
+            break;
+        }
     impl_->scene = rtcNewScene(impl_->device);
     rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
@@ -135,7 +169,11 @@ void bvh::intersect(std::span<const ray> rays, std::span<const bool> active,
     if (ray_log)
         for (size_t k = 0; k < rays.size(); ++k)
             if (active[k]) ray_log->push_back({rays[k], false});
-    impl_->intersect16(rays, active, hits, coherent);
+    impl_->intersect_packet(rays, active, hits, coherent);
+}
+
+int bvh::native_packet_width() const {
+    return impl_->packet_width;
 }
 
 bool bvh::occluded(const ray& r) const {
