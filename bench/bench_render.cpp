@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
     for (const mesh& m : f.s.meshes) triangles += m.triangles.size();
     fmt::print("\n{}: {}, {}x{}, {} spp: {} rays per render, {} triangles; Embree's packets of {}\n",
                cpu_model(), bench::scene_path(), f.s.film.width, f.s.film.height, f.options.spp, f.rays.count,
-               triangles, f.accel->native_packet_width());
+               triangles, f.accel->packet_width());
     if (full) {
         fmt::print("with its {}x{} map:\n", full->s.env.width, full->s.env.height);
         full->rates.print("path tracer", "bare traversal", "; goal: at least 0.60");

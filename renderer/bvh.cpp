@@ -45,9 +45,8 @@ struct bvh::impl {
         return hit{rh.ray.tfar, int(rh.hit.geomID), int(rh.hit.primID), rh.hit.u, rh.hit.v};
     }
 
-    // The widest packet Embree traverses natively on this CPU: 16 with AVX-512, 8 with AVX2 (and
-    // AVX), 4 with SSE, else 1. A wider packet than that is emulated, and slowly: on a Zen 2 EPYC
-    // (AVX2) rtcIntersect16 made the default scene's render 20% slower than two rtcIntersect8.
+    // By default the native width: a wider packet is emulated, and slowly. On a Zen 2 EPYC (AVX2)
+    // rtcIntersect16 made the default scene's render 20% slower than two rtcIntersect8.
     int packet_width = 1;
 
     template <int N, class RayHitN>
@@ -115,7 +114,9 @@ struct bvh::impl {
     }
 };
 
-bvh::bvh(const scene& s) : impl_(std::make_unique<impl>()) {
+bvh::bvh(const scene& s, int packet_width) : impl_(std::make_unique<impl>()) {
+    IBLAB_CHECK(packet_width == 0 || packet_width == 1 || packet_width == 4 || packet_width == 8 ||
+                packet_width == 16);
     impl_->device = rtcNewDevice(nullptr);
     if (!impl_->device)
         throw error("embree",
@@ -128,6 +129,7 @@ bvh::bvh(const scene& s) : impl_(std::make_unique<impl>()) {
             impl_->packet_width = width;
             break;
         }
+    if (packet_width > 0) impl_->packet_width = packet_width;
     impl_->scene = rtcNewScene(impl_->device);
     rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
@@ -172,7 +174,7 @@ void bvh::intersect(std::span<const ray> rays, std::span<const bool> active,
     impl_->intersect_packet(rays, active, hits, coherent);
 }
 
-int bvh::native_packet_width() const {
+int bvh::packet_width() const {
     return impl_->packet_width;
 }
 

@@ -30,7 +30,10 @@ struct logged_ray {
 
 class bvh {
   public:
-    explicit bvh(const scene& s);
+    /// packet_width 0: the widest packet Embree traverses natively on this CPU (16 with AVX-512,
+    /// 8 with AVX2, 4 with SSE, else single rays); else 1, 4, 8 or 16 (one wider than the native
+    /// width Embree emulates, slowly: for tests).
+    explicit bvh(const scene& s, int packet_width = 0);
     ~bvh();
     bvh(const bvh&) = delete;
     bvh& operator=(const bvh&) = delete;
@@ -41,12 +44,11 @@ class bvh {
     /// Traces up to packet_size rays together (the lanes where `active` is set) and writes each
     /// one's hit: the same hits as intersect() one by one, faster for rays that start close
     /// together in similar directions (`coherent`: camera rays). Embree traverses them in
-    /// packets of native_packet_width().
+    /// packets of packet_width().
     static constexpr int packet_size = 16;
     void intersect(std::span<const ray> rays, std::span<const bool> active,
                    std::span<std::optional<hit>> hits, bool coherent) const;
-    /// The widest packet Embree traverses natively on this CPU: 16, 8, 4, or 1 (single rays).
-    int native_packet_width() const;
+    int packet_width() const;
 
     /// While set on a thread, every query of that thread is appended to `log` (benchmarks only).
     static void log_rays_on_this_thread(std::vector<logged_ray>* log);

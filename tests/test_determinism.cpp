@@ -103,6 +103,50 @@ TEST(determinism, packets_of_paths_trace_what_single_paths_trace) {
                     }
 }
 
+// Embree's packets of 16, 8 and 4 and single rays (the native width varies by CPU; a wider one is
+// emulated): the same hits, lane for lane, idle lanes and short packets included.
+TEST(bvh, packets_of_every_width_hit_what_single_rays_hit) {
+    scene s = default_scene_64x48();
+    bvh single(s, 1);
+    pcg32 rng(5, 9);
+    auto uniform = [&] { return to_unit_float(rng.next()); };
+    auto same = [](const std::optional<hit>& a, const std::optional<hit>& b) {
+        return a.has_value() == b.has_value() &&
+               (!a || (a->t == b->t && a->mesh == b->mesh && a->triangle == b->triangle && a->u == b->u &&
+                       a->v == b->v));
+    };
+    int traced = 0, hit_count = 0;
+    for (int width : {16, 8, 4, 1}) {
+        bvh packets(s, width);
+        EXPECT_EQ(packets.packet_width(), width);
+        for (int trial = 0; trial < 200; ++trial) {
+            size_t n = trial % 3 == 0 ? 16 : 1 + rng.next() % 16;
+            std::vector<ray> rays(n);
+            std::vector<std::optional<hit>> hits(n);
+            bool active[16];
+            for (size_t k = 0; k < n; ++k) {
+                // from the camera into the film, or from a point in the scene's box every way
+                vec2 f{uniform() * 64, uniform() * 48};
+                vec3 d = trial % 2 ? camera_direction(s.camera, s.film, f.x, f.y)
+                                   : normalize(vec3{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f});
+                vec3 o =
+                    trial % 2 ? s.camera.position : vec3{uniform() * 2 - 1, uniform(), uniform() * 2 - 1};
+                rays[k] = {o, d, trial % 5 == 0 ? uniform() * 2 : INFINITY};
+                active[k] = rng.next() % 4 != 0;
+            }
+            packets.intersect(rays, std::span(active, n), hits, trial % 2 == 1);
+            for (size_t k = 0; k < n; ++k) {
+                if (!active[k]) continue;
+                ASSERT_TRUE(same(hits[k], single.intersect(rays[k])))
+                    << "width " << width << ", trial " << trial << ", lane " << k;
+                ++traced;
+                if (hits[k]) ++hit_count;
+            }
+        }
+    }
+    EXPECT_GT(hit_count, traced / 4);  // the rays meet the scene, not only the sky
+}
+
 TEST(sampler, sobol_second_dimension_is_the_known_sequence) {
     const float expected[8] = {0, 0.5f, 0.75f, 0.25f, 0.625f, 0.125f, 0.375f, 0.875f};
     for (uint32_t i = 0; i < 8; ++i) EXPECT_EQ(sobol_2d(i).y, expected[i]) << i;
