@@ -3,10 +3,10 @@
 
 Each mutant is an exact text substitution in one file. The script copies the tree (the files git
 tracks, and the untracked ones it does not ignore) to build/mutants/tree, builds it once there
-(ccache: the copy sits at the same depth as build/, so its objects are the main build's), then for
-each mutant applies the substitution, rebuilds, runs the tests and restores the file. It refuses,
-before building anything, if a substitution's text is not found exactly once: a mutant whose code
-moved must be rewritten, not silently skipped.
+(with ccache where the machine has it: the copy sits at the same depth as build/, so its objects
+are the main build's), then for each mutant applies the substitution, rebuilds, runs the tests and
+restores the file. It refuses, before building anything, if a substitution's text is not found
+exactly once: a mutant whose code moved must be rewritten, not silently skipped.
 
 Caught means the real test suite fails: first the mutant's own `tests` filter runs (fast); if that
 passes, the whole iblab_tests program runs, so a mutant is called missed only by the full suite.
@@ -152,8 +152,9 @@ def main():
     open(log, "w").close()
     copy_tree()
     print(f"building the scratch copy in {TREE} (log: {log})", flush=True)
-    if run(["cmake", "-S", TREE, "-B", BUILD, "-DCMAKE_BUILD_TYPE=Release",
-            "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"], TREE, log) != 0 or \
+    # ccache where the machine has it (Debian's package ccache); without it the copy builds in full
+    launcher = ["-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"] if shutil.which("ccache") else []
+    if run(["cmake", "-S", TREE, "-B", BUILD, "-DCMAKE_BUILD_TYPE=Release"] + launcher, TREE, log) != 0 or \
             run(["cmake", "--build", BUILD, "-j", a.jobs], TREE, log) != 0:
         sys.exit(f"mutants.py: the unmutated copy does not build (see {log})")
     tests = os.path.join(BUILD, "tests", "iblab_tests")
