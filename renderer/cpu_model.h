@@ -7,8 +7,8 @@ namespace iblab {
 
 /// /proc/cpuinfo's model name (lscpu's "Model name"), with its family and model numbers and the
 /// widest vector extension the CPU has: "AMD EPYC (family 23 model 49, AVX2)". A hypervisor may
-/// hide the name's generation ("AMD EPYC" is a Zen 2 and a Zen 5 alike, and they differ by 1.4x in
-/// bench_render's ratio), the numbers and the extension still tell the two apart.
+/// hide the name's generation ("AMD EPYC" is a Zen 2 and a Zen 5 alike, and their speeds differ),
+/// the numbers and the extension still tell the two apart.
 std::string cpu_model();
 
 /// The same from the text of a /proc/cpuinfo and the widest extension's name.
