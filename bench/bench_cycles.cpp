@@ -367,7 +367,7 @@ int main() {
              {"diffuse_sunlit.json", "glass_sphere.json", "mirror_suzanne.json", "glossy_metal.json"})
             set.cards.push_back(std::string(IBLAB_SCENES) + "/" + card);
     fmt::print(
-        "bench_cycles on {} ({} threads), {} Cycles on the CPU, reference 2 x {} spp, Cycles' check "
+        "bench_cycles on {}, {} threads, {} Cycles on the CPU, reference 2 x {} spp, Cycles' check "
         "2 x {} spp, {} repetitions\n",
         cpu_model(), std::thread::hardware_concurrency(), blender_version(set.blender), set.ref_spp / 2,
         set.check_spp / 2, set.reps);
