@@ -48,6 +48,7 @@ class bvh {
     static constexpr int packet_size = 16;
     void intersect(std::span<const ray> rays, std::span<const bool> active,
                    std::span<std::optional<hit>> hits, bool coherent) const;
+    /// The width of Embree's packets here: the native one, or the constructor's.
     int packet_width() const;
 
     /// While set on a thread, every query of that thread is appended to `log` (benchmarks only).
