@@ -263,14 +263,18 @@ void shade_block(const approx_frame& frame, int x0, int y0, image& beauty) {
     std::array<sampler, bvh::packet_size> samplers;
     std::array<vec3, bvh::packet_size> sums{};
     int xs[bvh::packet_size], ys[bvh::packet_size];
+    uint64_t pixels[bvh::packet_size];  // as pixel_sampler numbers them
     size_t n = 0;
     for (int y = y0; y < std::min(y0 + side, s.film.height); ++y)
-        for (int x = x0; x < std::min(x0 + side, s.film.width); ++x) xs[n] = x, ys[n] = y, active[n++] = true;
-    for (int i = 0; i < o.spp; ++i) {
-        for (size_t k = 0; k < n; ++k) {
-            samplers[k] = pixel_sampler(o.seed, xs[k], ys[k], s.film.width, uint32_t(i));
-            rays[k] = camera_ray(s, samplers[k], xs[k], ys[k], frame.tan_half_fov);
+        for (int x = x0; x < std::min(x0 + side, s.film.width); ++x) {
+            xs[n] = x, ys[n] = y, active[n] = true;
+            pixels[n++] = uint64_t(y) * uint64_t(s.film.width) + uint64_t(x);
         }
+    for (int i = 0; i < o.spp; ++i) {
+        // pixel_sampler's streams, their film points (draw 0) made together, in SIMD where the
+        // CPU has it; the per-pixel AO's draw, where it is used, comes later on its own
+        sampler::make_batch(o.seed, std::span(pixels, n), uint32_t(i), samplers, 1);
+        for (size_t k = 0; k < n; ++k) rays[k] = camera_ray(s, samplers[k], xs[k], ys[k], frame.tan_half_fov);
         frame.accel.intersect(std::span(rays).first(n), std::span(active).first(n), hits, true);
         for (size_t k = 0; k < n; ++k) sums[k] += shade_hit(frame, rays[k], hits[k], samplers[k]);
     }

@@ -97,15 +97,15 @@ inline void scrambled_sobol_draw(uint64_t pixel_seed, uint32_t reversed_index, i
     u = {to_unit_float(x), to_unit_float(y)};
 }
 
-// Every stratified draw of a batch of pixels, in plain loops across the pixels that the compiler
-// vectorizes; cloned for AVX-512 (64-bit multiplies and table gathers in SIMD) and for AVX2 (the
-// 64-bit multiplies built of 32-bit ones) beside the plain x86-64 version. On a Zen 2 EPYC
-// (AVX2, no AVX-512) the AVX2 clone took the batch from 6.8% of a render's CPU time to 2.1%.
+// The first `ahead` stratified draws of a batch of pixels, in plain loops across the pixels that
+// the compiler vectorizes; cloned for AVX-512 (64-bit multiplies and table gathers in SIMD) and for
+// AVX2 (the 64-bit multiplies built of 32-bit ones) beside the plain x86-64 version. On a Zen 2
+// EPYC (AVX2, no AVX-512) the AVX2 clone took the batch from 6.8% of a render's CPU time to 2.1%.
 // Integer arithmetic until the last step: every clone gives the same bits.
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void scrambled_sobol_batch(
-    const uint64_t (&pixel_seeds)[sampler::batch_size], uint32_t reversed_index,
+    const uint64_t (&pixel_seeds)[sampler::batch_size], uint32_t reversed_index, int ahead,
     vec2 (&draws)[sampler::precomputed_draws][sampler::batch_size]) {
-    for (int d = 0; d < sampler::precomputed_draws; ++d)
+    for (int d = 0; d < ahead; ++d)
         for (size_t k = 0; k < sampler::batch_size; ++k)
             scrambled_sobol_draw(pixel_seeds[k], reversed_index, d, draws[d][k]);
 }
@@ -148,20 +148,21 @@ vec2 sampler::hashed(int draw) const {
 }
 
 void sampler::make_batch(uint64_t seed, std::span<const uint64_t> pixels, uint32_t sample_index,
-                         std::span<sampler> out) {
-    IBLAB_CHECK(pixels.size() <= batch_size && out.size() >= pixels.size());
+                         std::span<sampler> out, int ahead) {
+    IBLAB_CHECK(pixels.size() <= batch_size && out.size() >= pixels.size() && 0 <= ahead &&
+                ahead <= precomputed_draws);
     uint64_t pixel_seeds[batch_size] = {};
     for (size_t k = 0; k < pixels.size(); ++k) pixel_seeds[k] = hash(seed, pixels[k]);
     vec2 draws[precomputed_draws][batch_size];
-    scrambled_sobol_batch(pixel_seeds, reverse_bits(sample_index), draws);
+    scrambled_sobol_batch(pixel_seeds, reverse_bits(sample_index), ahead, draws);
     for (size_t k = 0; k < pixels.size(); ++k) {
         sampler& s = out[k];
         s = sampler();
         s.pixel_seed_ = pixel_seeds[k];
         s.reversed_index_ = reverse_bits(sample_index);
         s.stream_seed_ = hash(pixel_seeds[k], sample_index);
-        s.precomputed_ = precomputed_draws;
-        for (int d = 0; d < precomputed_draws; ++d) s.stratified_[size_t(d)] = draws[d][k];
+        s.precomputed_ = ahead;
+        for (int d = 0; d < ahead; ++d) s.stratified_[size_t(d)] = draws[d][k];
     }
 }
 

@@ -102,11 +102,11 @@ class sampler {
     sampler() = default;  // a placeholder, to be assigned a real stream
     sampler(uint64_t seed, uint64_t pixel, uint32_t sample_index);
     /// The samplers of up to batch_size pixels for one sample index: the constructor's streams,
-    /// with their first draws (precomputed_draws) computed ahead, side by side (in SIMD where
-    /// the CPU has it).
+    /// with their first `ahead` draws (precomputed_draws, or fewer for a caller that uses fewer)
+    /// computed ahead, side by side (in SIMD where the CPU has it).
     static constexpr size_t batch_size = 16;
     static void make_batch(uint64_t seed, std::span<const uint64_t> pixels, uint32_t sample_index,
-                           std::span<sampler> out);
+                           std::span<sampler> out, int ahead = precomputed_draws);
 
     /// Draw number `draw` of this stream.
     vec2 draw2d(int draw) const {

@@ -239,22 +239,24 @@ TEST(sampler, the_film_joint_draw_and_the_film_point_are_one_4d_net) {
     EXPECT_FALSE(is_net(film_and_draw(8, padded), 8, 3));
 }
 
+// Whatever the number of draws made ahead (all of precomputed_draws, or fewer).
 TEST(sampler, a_batch_gives_the_constructors_streams) {
-    for (uint32_t index : {0u, 1u, 5u, 1000u, 0xffffffffu})
-        for (size_t n : {size_t(1), size_t(7), sampler::batch_size}) {
-            std::vector<uint64_t> pixels;
-            for (size_t k = 0; k < n; ++k) pixels.push_back(k * 7919 + index);
-            std::vector<sampler> batch(n);
-            sampler::make_batch(42, pixels, index, batch);
-            for (size_t k = 0; k < n; ++k) {
-                sampler one(42, pixels[k], index);
-                for (int draw = 0; draw < sampler::stratified_draws + 2; ++draw) {
-                    vec2 a = batch[k].next2d(), b = one.next2d();
-                    ASSERT_TRUE(a.x == b.x && a.y == b.y)
-                        << "index " << index << " pixel " << k << " draw " << draw;
+    for (int ahead : {0, 1, sampler::precomputed_draws})
+        for (uint32_t index : {0u, 1u, 5u, 1000u, 0xffffffffu})
+            for (size_t n : {size_t(1), size_t(7), sampler::batch_size}) {
+                std::vector<uint64_t> pixels;
+                for (size_t k = 0; k < n; ++k) pixels.push_back(k * 7919 + index);
+                std::vector<sampler> batch(n);
+                sampler::make_batch(42, pixels, index, batch, ahead);
+                for (size_t k = 0; k < n; ++k) {
+                    sampler one(42, pixels[k], index);
+                    for (int draw = 0; draw < sampler::stratified_draws + 2; ++draw) {
+                        vec2 a = batch[k].next2d(), b = one.next2d();
+                        ASSERT_TRUE(a.x == b.x && a.y == b.y)
+                            << "ahead " << ahead << " index " << index << " pixel " << k << " draw " << draw;
+                    }
                 }
             }
-        }
 }
 
 TEST(sampler, streams_differ_between_pixels) {
