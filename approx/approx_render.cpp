@@ -263,12 +263,12 @@ void shade_block(const approx_frame& frame, int x0, int y0, image& beauty) {
     std::array<sampler, bvh::packet_size> samplers;
     std::array<vec3, bvh::packet_size> sums{};
     int xs[bvh::packet_size], ys[bvh::packet_size];
-    uint64_t pixels[bvh::packet_size];  // as pixel_sampler numbers them
+    uint64_t pixels[bvh::packet_size];  // pixel_stream()
     size_t n = 0;
     for (int y = y0; y < std::min(y0 + side, s.film.height); ++y)
         for (int x = x0; x < std::min(x0 + side, s.film.width); ++x) {
             xs[n] = x, ys[n] = y, active[n] = true;
-            pixels[n++] = uint64_t(y) * uint64_t(s.film.width) + uint64_t(x);
+            pixels[n++] = pixel_stream(x, y, s.film.width);
         }
     for (int i = 0; i < o.spp; ++i) {
         // pixel_sampler's streams, their film points (draw 0) made together, in SIMD where the

@@ -155,11 +155,12 @@ render_result render(const scene& s, const bvh& accel, const render_options& opt
     auto count_block = [&](int bx, int by, uint32_t pass, double inv_n, counters& count) {
         std::array<sampler, bvh::packet_size> beauty, aov;
         std::array<camera_sample, bvh::packet_size> samples;
-        std::array<uint64_t, bvh::packet_size> pixel;  // y * width + x, as pixel_sampler numbers them
+        std::array<uint64_t, bvh::packet_size> pixel;  // pixel_stream()
         std::array<sample_result, bvh::packet_size> results;
         size_t n = 0;
         for (int y = by; y < std::min(by + block_size, height); ++y)
-            for (int x = bx; x < std::min(bx + block_size, width); ++x) pixel[n++] = uint64_t(y) * width + x;
+            for (int x = bx; x < std::min(bx + block_size, width); ++x)
+                pixel[n++] = pixel_stream(x, y, width);
         sampler::make_batch(options.seed, std::span(pixel).first(n), pass, beauty);
         if (first_hit_layers)
             sampler::make_batch(hash(options.seed, aov_stream), std::span(pixel).first(n), pass, aov);

@@ -86,9 +86,15 @@ render_result result_from_state(render_state state);
 /// An estimate of the memory a render of this film needs: the per-pixel sums and the images.
 double render_memory_bytes(int width, int height, const render_options& options);
 
-/// The sampler of a (pixel, sample index), pixel = y * width + x.
+/// The number of a pixel's sample stream, y * width + x: what pixel_sampler and sampler::make_batch
+/// take.
+inline uint64_t pixel_stream(int x, int y, int width) {
+    return uint64_t(y) * uint64_t(width) + uint64_t(x);
+}
+
+/// The sampler of a (pixel, sample index).
 inline sampler pixel_sampler(uint64_t seed, int x, int y, int width, uint32_t sample_index) {
-    return sampler(seed, uint64_t(y) * uint64_t(width) + uint64_t(x), sample_index);
+    return sampler(seed, pixel_stream(x, y, width), sample_index);
 }
 
 /// The film point of a pixel: the first draw of its sampler. What every renderer of the project
