@@ -21,10 +21,13 @@ TEST(cpu_model, says_what_it_does_not_know) {
     EXPECT_EQ(cpu_model("", "AVX-512"), "unknown CPU (AVX-512)");
 }
 
-TEST(cpu_model, of_this_machine_begins_with_its_model_name) {
+TEST(cpu_model, of_this_machine_names_its_vector_extension) {
     std::string m = cpu_model();
     EXPECT_NE(m.find(" ("), std::string::npos) << m;
-    EXPECT_EQ(m.back(), ')') << m;
+    bool named = false;
+    for (const char* extension : {"AVX-512)", "AVX2)", "AVX)", "SSE2)"})
+        named = named || m.ends_with(extension);
+    EXPECT_TRUE(named) << m;
 }
 
 }  // namespace
