@@ -1,5 +1,10 @@
 #include "renderer/env_sampling.h"
 
+#include <algorithm>
+#include <array>
+
+#include "renderer/error.h"
+
 namespace iblab {
 
 namespace {
@@ -60,13 +65,27 @@ float env_sampler::jacobian(int texel, vec3 map_dir) const {
 }
 
 env_sampler::begun_sample env_sampler::begin_sample(vec2 u) const {
-    begun_sample begun{u, table_.begin_sample(u)};
-    // the texels among which the last line chooses: side by side in walk order
-    const texel_entry* block = &texels_[table_.block_order(begun.walk)];
-    size_t bytes = table_.block_cells() * sizeof(texel_entry);
-    for (size_t offset = 0; offset < bytes; offset += 64)
-        prefetch(reinterpret_cast<const char*>(block) + offset);
+    begun_sample begun;
+    begin_samples({&u, 1}, {&begun, 1});
     return begun;
+}
+
+void env_sampler::begin_samples(std::span<const vec2> u, std::span<begun_sample> begun) const {
+    IBLAB_CHECK(begun.size() == u.size());
+    constexpr size_t batch = 16;
+    std::array<grid_distribution::walk, batch> walks;
+    for (size_t first = 0; first < u.size(); first += batch) {
+        size_t n = std::min(batch, u.size() - first);
+        table_.begin_samples(u.subspan(first, n), std::span(walks).first(n));
+        for (size_t i = 0; i < n; ++i) {
+            begun[first + i] = {u[first + i], walks[i]};
+            // the texels among which the last line chooses: side by side in walk order
+            const texel_entry* block = &texels_[table_.block_order(walks[i])];
+            size_t bytes = table_.block_cells() * sizeof(texel_entry);
+            for (size_t offset = 0; offset < bytes; offset += 64)
+                prefetch(reinterpret_cast<const char*>(block) + offset);
+        }
+    }
 }
 
 std::optional<env_sampler::sample_result> env_sampler::finish_sample(const begun_sample& begun) const {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "renderer/envmap.h"
@@ -36,6 +37,9 @@ class env_sampler {
         grid_distribution::walk walk;
     };
     begun_sample begin_sample(vec2 u) const;
+    /// begin_sample for several points at once, their walks down the table in step so that
+    /// their loads overlap (grid_distribution::begin_samples): a packet's samples are begun so.
+    void begin_samples(std::span<const vec2> u, std::span<begun_sample> begun) const;
     std::optional<sample_result> finish_sample(const begun_sample& begun) const;
     float pdf(vec3 world_dir) const;
     bool empty() const { return table_.total() <= 0; }

@@ -180,11 +180,12 @@ vec2 light_draw(const path& p, const sampler& beauty) {
 }
 
 // Between traversal and shading: starts loading what the shading of the bounce reads, and
-// begins the environment sample of a hit that gathers light. The draws of a bounce are made
-// only where they are used, here and in scatter: each is a function of its dimension alone, so
-// that one left out shifts nothing (most rays end in the environment or on mirrors and glass).
+// says whether the hit gathers light, whose environment sample the caller begins
+// (light_draw). The draws of a bounce are made only where they are used, there and in
+// scatter: each is a function of its dimension alone, so that one left out shifts nothing
+// (most rays end in the environment or on mirrors and glass).
 void after_traversal(const render_context& ctx, const trace_options& options, path& p,
-                     const std::optional<hit>& h, const sampler& beauty) {
+                     const std::optional<hit>& h) {
     if (!h) {
         p.gathers = false;
         p.beyond = ctx.env.locate(p.r.direction);
@@ -192,7 +193,6 @@ void after_traversal(const render_context& ctx, const trace_options& options, pa
     }
     const material& mat = ctx.s.materials[size_t(ctx.s.meshes[size_t(h->mesh)].material)];
     p.gathers = !is_delta(mat) && p.bounce < options.max_depth && options.light != light_sampling::bsdf;
-    if (p.gathers) p.light_begun = ctx.env.begin_sample(light_draw(p, beauty));
     prefetch(&ctx.s.meshes[size_t(h->mesh)].triangles[size_t(h->triangle)]);
 }
 
@@ -236,7 +236,8 @@ void trace_to_end(const render_context& ctx, const trace_options& options, path&
     for (;;) {
         ++p.result.rays;
         std::optional<hit> h = ctx.accel.intersect(p.r);
-        after_traversal(ctx, options, p, h, beauty);
+        after_traversal(ctx, options, p, h);
+        if (p.gathers) p.light_begun = ctx.env.begin_sample(light_draw(p, beauty));
         sample_env_light(ctx, p);
         if (!after_trace(ctx, options, p, h, beauty, aov)) break;
     }
@@ -399,8 +400,22 @@ void trace_samples(const render_context& ctx, const trace_options& options,
             }
         if (live == 0) break;
         ctx.accel.intersect(std::span(rays).first(n), std::span(active).first(n), hits, coherent);
+        // the environment samples of the hits that gather light, begun together so that their
+        // walks down the sampling table load their lines at once
+        std::array<size_t, n_max> gathering;
+        std::array<vec2, n_max> light_u;
+        size_t gathers = 0;
         for (size_t i = 0; i < n; ++i)
-            if (active[i]) after_traversal(ctx, options, paths[i], hits[i], *samples[i].beauty);
+            if (active[i]) {
+                after_traversal(ctx, options, paths[i], hits[i]);
+                if (paths[i].gathers) {
+                    gathering[gathers] = i;
+                    light_u[gathers++] = light_draw(paths[i], *samples[i].beauty);
+                }
+            }
+        std::array<env_sampler::begun_sample, n_max> begun;
+        ctx.env.begin_samples(std::span(light_u).first(gathers), std::span(begun).first(gathers));
+        for (size_t j = 0; j < gathers; ++j) paths[gathering[j]].light_begun = begun[j];
         for (size_t i = 0; i < n; ++i)
             if (active[i]) sample_env_light(ctx, paths[i]);
         for (size_t i = 0; i < n; ++i)

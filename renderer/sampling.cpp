@@ -174,12 +174,24 @@ inline uint32_t halve(uint32_t threshold, uint32_t& k, uint32_t& side, uint32_t&
 }
 
 grid_distribution::walk grid_distribution::begin_sample(vec2 u) const {
-    auto grid_point = [](float v) { return std::min(uint32_t(std::max(v, 0.0f) * 0x1p24f), grid_side - 1); };
-    walk w{grid_point(u.x), grid_point(u.y), grid_side, grid_side};
-    int last = int(group_first_.size()) - 1;
-    while (w.group < last) descend(w);
-    if (last >= 0) prefetch(line_of(w, last));
+    walk w;
+    begin_samples({&u, 1}, {&w, 1});
     return w;
+}
+
+void grid_distribution::begin_samples(std::span<const vec2> u, std::span<walk> walks) const {
+    IBLAB_CHECK(walks.size() == u.size());
+    auto grid_point = [](float v) { return std::min(uint32_t(std::max(v, 0.0f) * 0x1p24f), grid_side - 1); };
+    for (size_t i = 0; i < u.size(); ++i)
+        walks[i] = {grid_point(u[i].x), grid_point(u[i].y), grid_side, grid_side};
+    int last = int(group_first_.size()) - 1;
+    for (int group = 0; group < last; ++group)
+        for (walk& w : walks) {
+            descend(w);
+            prefetch(line_of(w, w.group));
+        }
+    if (last == 0)
+        for (const walk& w : walks) prefetch(line_of(w, last));
 }
 
 grid_distribution::sample_result grid_distribution::finish_sample(walk w, vec2 u) const {

@@ -70,6 +70,11 @@ class grid_distribution {
     /// so that a caller can overlap that line's latency with other work (the lines before it
     /// are shared by many samples and stay in cache).
     walk begin_sample(vec2 u) const;
+    /// begin_sample for several points at once, the walks in step: each takes a group of
+    /// halvings and starts loading its next line before any takes the next group, so that the
+    /// lines of all the walks load at once (a walk on its own waits for each of its lines in
+    /// turn). The walks are those begin_sample gives, point for point.
+    void begin_samples(std::span<const vec2> u, std::span<walk> walks) const;
     /// The rest: the last line's halvings, the cell and u's place in it.
     sample_result finish_sample(walk w, vec2 u) const;
     sample_result sample(vec2 u) const { return finish_sample(begin_sample(u), u); }

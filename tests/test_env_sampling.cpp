@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -425,6 +427,33 @@ TEST(env_sampling, samples_look_up_their_texel_on_a_large_rotated_map) {
         sample_run run = draw_samples(sampler, env, phi_z_grid{8, 8}, 9);
         EXPECT_EQ(run.failed, 0) << rotation;
         expect_consistent(run);
+    }
+}
+
+// A packet's samples begun together (begin_samples, in batches of its own size and more) are
+// the samples sample() draws one at a time, bit for bit.
+TEST(env_sampling, samples_begun_together_are_those_drawn_alone) {
+    envmap env = sunrise();
+    env.rotation_deg = 30;
+    env_sampler sampler(env);
+    pcg32 rng(5, 6);
+    std::vector<vec2> u(45);
+    for (vec2& v : u) v = {to_unit_float(rng.next()), to_unit_float(rng.next())};
+    for (size_t n : {size_t(1), size_t(16), size_t(45)}) {
+        std::vector<env_sampler::begun_sample> begun(n);
+        sampler.begin_samples(std::span(u).first(n), begun);
+        for (size_t i = 0; i < n; ++i) {
+            SCOPED_TRACE(::testing::Message() << "sample " << i << " of " << n);
+            std::optional<env_sampler::sample_result> together = sampler.finish_sample(begun[i]);
+            std::optional<env_sampler::sample_result> alone = sampler.sample(u[i]);
+            ASSERT_EQ(together.has_value(), alone.has_value());
+            if (!alone) continue;
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_EQ(together->wi[c], alone->wi[c]);
+                EXPECT_EQ(together->radiance[c], alone->radiance[c]);
+            }
+            EXPECT_EQ(together->pdf, alone->pdf);
+        }
     }
 }
 

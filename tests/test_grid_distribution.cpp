@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "renderer/rng.h"
@@ -161,6 +162,34 @@ TEST(grid_distribution, one_cell_takes_every_point_as_it_is) {
     EXPECT_EQ(s.u_cell.x, 0.25f);
     EXPECT_EQ(s.u_cell.y, 0.75f);
     EXPECT_EQ(d.probability(0), 1.0f);
+}
+
+// Walks begun in step, as a packet's are (begin_samples), end where each point's walk on its
+// own ends: no walk takes another's state or line, whatever the batch's size and the grid's
+// shape (one cell; a single group of halvings; several, the first a partial one).
+TEST(grid_distribution, walks_begun_together_end_where_each_alone_ends) {
+    struct shape {
+        int width, height;
+    };
+    for (shape g : {shape{1, 1}, shape{3, 2}, shape{37, 11}, shape{64, 32}, shape{1, 300}}) {
+        grid_distribution d(random_weights(g.width, g.height, uint64_t(g.width * 1000 + g.height)), g.width);
+        pcg32 rng(uint64_t(g.width), 7);
+        std::vector<vec2> u{{0, 0}, {0x1.fffffep-1f, 0x1.fffffep-1f}};
+        while (u.size() < 40) u.push_back({to_unit_float(rng.next()), to_unit_float(rng.next())});
+        for (size_t n : {size_t(0), size_t(1), size_t(5), size_t(16), size_t(40)}) {
+            SCOPED_TRACE(testing::Message() << g.width << " x " << g.height << ", " << n << " walks");
+            std::vector<grid_distribution::walk> walks(n);
+            d.begin_samples(std::span(u).first(n), walks);
+            for (size_t i = 0; i < n; ++i) {
+                grid_distribution::sample_result together = d.finish_sample(walks[i], u[i]);
+                grid_distribution::sample_result alone = d.sample(u[i]);
+                EXPECT_EQ(together.index, alone.index);
+                EXPECT_EQ(together.order, alone.order);
+                EXPECT_EQ(together.u_cell.x, alone.u_cell.x);
+                EXPECT_EQ(together.u_cell.y, alone.u_cell.y);
+            }
+        }
+    }
 }
 
 }  // namespace
