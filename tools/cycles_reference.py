@@ -18,6 +18,10 @@ means is set here from the glTF JSON and the card, so that Cycles renders the co
   Cycles 3.4 has no dispersion: KHR_materials_dispersion is ignored with a warning. Cycles'
   Glass BSDF tints reflection and transmission by the colour (iblab: transmission only), and
   its GGX uses the separable Smith G (iblab: height-correlated).
+- punctual lights (section 4): directional -> Sun of strength = intensity (the irradiance it
+  gives), angle 0; point -> Point of power 4 pi x intensity (its radiant intensity), radius 0;
+  times the colour; not the importer's 683 lm/W. Spot lights and range are ignored, as by iblab.
+  Only the scene's nodes are rendered (the importer would bring in every node).
 - environment (section 2): lat-long only, Environment Texture with Closest interpolation,
   strength = intensity, rotation_deg about glTF +Y = Blender +Z (a Mapping node), world MIS on.
 - camera (section 1): rebuilt from the glTF node's world transform (or the card's eye/target),
@@ -61,6 +65,7 @@ from gltf_file import read_gltf  # noqa: E402
 # glTF (Y up) to Blender (Z up), as the importer does: (x, y, z) -> (x, -z, y).
 Y_UP_TO_Z_UP = Matrix(((1, 0, 0, 0), (0, 0, -1, 0), (0, 1, 0, 0), (0, 0, 0, 1)))
 MATERIAL_PREFIX = "iblab_material_"
+LIGHT_PREFIX = "iblab_light_"
 
 
 def fail(message):
@@ -132,8 +137,9 @@ def load_card(args):
 
 
 def write_tagged_copy(path, doc, binary, directory):
-    """A copy of the glTF whose materials are named by index (one added for primitives without one),
-    so that the importer's Blender materials can be told apart exactly. External URIs made absolute."""
+    """A copy of the glTF whose materials (one added for primitives without one) and punctual lights
+    are named by index, so that the importer's Blender materials and lights can be told apart
+    exactly, and whose nodes outside the scene are empty. External URIs made absolute."""
     doc = json.loads(json.dumps(doc))
     materials = doc.setdefault("materials", [])
     for i, m in enumerate(materials):
@@ -145,6 +151,21 @@ def write_tagged_copy(path, doc, binary, directory):
     for mesh in doc.get("meshes", []):
         for prim in mesh.get("primitives", []):
             prim.setdefault("material", default_index)
+    for i, light in enumerate(doc.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])):
+        light["name"] = LIGHT_PREFIX + str(i)
+    # The importer brings in every node, those outside the scene too; iblab renders the scene's
+    # (the default one, else the first): the others are emptied.
+    nodes, scenes = doc.get("nodes", []), doc.get("scenes", [])
+    in_scene, todo = set(), list(scenes[doc.get("scene", 0)].get("nodes", [])) if scenes else []
+    while todo:
+        i = todo.pop()
+        if i not in in_scene:
+            in_scene.add(i)
+            todo += nodes[i].get("children", [])
+    for i, node in enumerate(nodes):
+        if i not in in_scene:
+            for key in ("mesh", "extensions"):
+                node.pop(key, None)
     base = os.path.dirname(os.path.abspath(path))
     for item in doc.get("buffers", []) + doc.get("images", []):
         uri = item.get("uri")
@@ -284,6 +305,30 @@ def replace_material(mat, kind, color, roughness, ior, direct):
     tree.links.new(mix.outputs["Shader"], out.inputs["Surface"])
 
 
+def setup_light(ob, light):
+    """A KHR_lights_punctual light as iblab reads it (CONVENTIONS 4: delta lights, in the units of
+    the map's radiance): a directional light's intensity is the irradiance it gives a surface
+    facing it, a point light's its radiant intensity, both times the colour; no 683 lm/W (the
+    importer's default divides by it), no soft shadows. Cycles' sun strength is that irradiance;
+    a point lamp of power P has radiant intensity P / (4 pi). Spot lights and range are ignored, as
+    iblab ignores them."""
+    data = ob.data
+    data.color = light.get("color", [1.0, 1.0, 1.0])[:3]
+    intensity = light.get("intensity", 1.0)
+    if light["type"] == "directional":
+        data.energy = intensity
+        data.angle = 0.0
+    elif light["type"] == "point":
+        data.energy = 4 * math.pi * intensity
+        data.shadow_soft_size = 0.0
+    else:
+        warn("%s light ignored (iblab ignores lights of type %s)" % (light["type"], light["type"]))
+        bpy.data.objects.remove(ob, do_unlink=True)
+        return
+    if "range" in light:
+        warn("light range ignored (iblab ignores it)")
+
+
 def setup_world(env):
     fmt = env.get("format", "auto")
     image = bpy.data.images.load(env["file"], check_existing=False)
@@ -417,9 +462,15 @@ def main():
             print("material %s: %s colour %s roughness %g ior %g" % (tag, kind, color, roughness, ior))
 
         node_names = [n.get("name") for n in doc.get("nodes", [])]
+        lights = doc.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])
         for ob in list(scene.objects):
             if ob.type == "CAMERA":
                 bpy.data.objects.remove(ob, do_unlink=True)
+                continue
+            if ob.type == "LIGHT":
+                if not ob.data.name.startswith(LIGHT_PREFIX):
+                    fail("%s: a Blender light %s that is not one of the glTF's punctual lights" % (gltf, ob.name))
+                setup_light(ob, lights[int(ob.data.name[len(LIGHT_PREFIX):].split(".")[0])])
                 continue
             ob.cycles.shadow_terminator_offset = 0.0
             ob.cycles.shadow_terminator_geometry_offset = 0.0
