@@ -14,7 +14,8 @@ means is set here from the glTF JSON and the card, so that Cycles renders the co
 - materials (section 4): Lambertian -> Diffuse BSDF (roughness 0); mirror -> Glossy BSDF, Sharp;
   glossy metal -> Glossy BSDF, GGX, roughness r (Cycles' alpha = r^2, as glTF's); transmission ->
   Glass BSDF, Sharp, IOR from KHR_materials_ior (default 1.5); no material -> Lambertian 0.8.
-  The colour is the base colour factor, times the importer's base colour texture chain if any.
+  The colour is the base colour factor, times the importer's base colour texture chain if any,
+  its byte sRGB images decoded to linear float texel by texel (so filtered as iblab filters).
   Cycles 3.4 has no dispersion: KHR_materials_dispersion is ignored with a warning. Cycles'
   Glass BSDF tints reflection and transmission by the colour (iblab: transmission only), and
   its GGX uses the separable Smith G (iblab: height-correlated).
@@ -256,6 +257,29 @@ def gltf_material(doc, index):
     return "lambertian", color, 1.0, ior
 
 
+def linear_texture(image, copies):
+    """A float copy of a byte sRGB image with every texel decoded to linear (the IEC 61966-2-1
+    curve), as iblab decodes a base colour texture before it filters (CONVENTIONS 4: albedo =
+    factor x texture). Cycles filters a byte sRGB image's encoded values and decodes afterwards,
+    which darkened every edge of a textured checker against iblab (relMSE 0.029 where the two
+    renderers' noise was 3e-4). Float images are left as Blender reads them."""
+    if image.is_float or image.colorspace_settings.name != "sRGB":
+        return image
+    if image.name not in copies:
+        import numpy
+        w, h = image.size
+        texels = numpy.empty(w * h * 4, dtype=numpy.float32)
+        image.pixels.foreach_get(texels)  # RGBA as encoded, bottom row first
+        texels = texels.reshape(-1, 4)
+        rgb = texels[:, :3]
+        texels[:, :3] = numpy.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
+        copy = bpy.data.images.new(image.name + "_linear", w, h, alpha=True, float_buffer=True)
+        copy.colorspace_settings.name = "Linear"
+        copy.pixels.foreach_set(texels.ravel())
+        copies[image.name] = copy
+    return copies[image.name]
+
+
 def replace_material(mat, kind, color, roughness, ior, direct):
     """Rebuild mat's node tree output from one Cycles BSDF, keeping the importer's base colour chain.
 
@@ -450,6 +474,7 @@ def main():
             fail("%s: Blender's glTF importer failed" % gltf)
         scene = bpy.context.scene
 
+        linear_copies = {}
         for mat in bpy.data.materials:
             if not mat.name.startswith(MATERIAL_PREFIX):
                 continue
@@ -459,6 +484,9 @@ def main():
             else:
                 kind, color, roughness, ior = gltf_material(doc, int(tag))
             replace_material(mat, kind, color, roughness, ior, args.direct)
+            for n in mat.node_tree.nodes:
+                if n.type == "TEX_IMAGE" and n.image is not None:
+                    n.image = linear_texture(n.image, linear_copies)
             print("material %s: %s colour %s roughness %g ior %g" % (tag, kind, color, roughness, ior))
 
         node_names = [n.get("name") for n in doc.get("nodes", [])]
