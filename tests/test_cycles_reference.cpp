@@ -7,7 +7,8 @@
 //   of these fails it (checked by hand). Blind: a sun of Cycles' default 0.5-degree disk, whose
 //   penumbrae are below the noise here.
 // - A base colour texture, filtered bilinearly: decoded to linear before filtering (Cycles
-//   filters a byte sRGB image as encoded: that fails it, 30 standard errors off).
+//   filters a byte sRGB image as encoded: that fails it, 30 standard errors off); the vertex
+//   colours and the texture transform iblab ignores, ignored (the importer applies both).
 // Skipped without Blender (make bench-deps installs Debian's).
 #include <OpenImageIO/imageio.h>
 #include <fmt/core.h>
@@ -161,6 +162,9 @@ void write_textured_scene(const temp_dir& dir) {
     }
     bin.write(reinterpret_cast<const char*>(uvs), sizeof(uvs));
     bin.write(reinterpret_cast<const char*>(indices), sizeof(indices));
+    const float red[8][4] = {{1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1},
+                             {1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}};
+    bin.write(reinterpret_cast<const char*>(red), sizeof(red));  // COLOR_0, which iblab ignores
     bin.close();
     nlohmann::json doc = {
         {"asset", {{"version", "2.0"}}},
@@ -169,24 +173,26 @@ void write_textured_scene(const temp_dir& dir) {
         {"nodes", {{{"mesh", 0}}}},
         {"meshes",
          {{{"primitives",
-            {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}}},
+            {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}, {"COLOR_0", 4}}},
               {"indices", 3},
               {"material", 0}}}}}}},
         {"materials",
          {{{"pbrMetallicRoughness",
             {{"baseColorFactor", {0.9, 0.8, 1.0, 1.0}},
-             {"baseColorTexture", {{"index", 0}}},
+             {"baseColorTexture",
+              {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {3.0, 3.0}}}}}}}},
              {"metallicFactor", 0.0},
              {"roughnessFactor", 1.0}}}}}},
         {"textures", {{{"source", 0}, {"sampler", 0}}}},
         {"images", {{{"uri", "checker.png"}}}},
         {"samplers", {{{"wrapS", 10497}, {"wrapT", 10497}, {"magFilter", 9729}}}},
-        {"buffers", {{{"uri", "scene.bin"}, {"byteLength", 280}}}},
+        {"buffers", {{{"uri", "scene.bin"}, {"byteLength", 408}}}},
         {"bufferViews",
          {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 96}},
           {{"buffer", 0}, {"byteOffset", 96}, {"byteLength", 96}},
           {{"buffer", 0}, {"byteOffset", 192}, {"byteLength", 64}},
-          {{"buffer", 0}, {"byteOffset", 256}, {"byteLength", 24}}}},
+          {{"buffer", 0}, {"byteOffset", 256}, {"byteLength", 24}},
+          {{"buffer", 0}, {"byteOffset", 280}, {"byteLength", 128}}}},
         {"accessors",
          {{{"bufferView", 0},
            {"componentType", 5126},
@@ -196,7 +202,9 @@ void write_textured_scene(const temp_dir& dir) {
            {"max", {2, 1.4, 2}}},
           {{"bufferView", 1}, {"componentType", 5126}, {"count", 8}, {"type", "VEC3"}},
           {{"bufferView", 2}, {"componentType", 5126}, {"count", 8}, {"type", "VEC2"}},
-          {{"bufferView", 3}, {"componentType", 5123}, {"count", 12}, {"type", "SCALAR"}}}}};
+          {{"bufferView", 3}, {"componentType", 5123}, {"count", 12}, {"type", "SCALAR"}},
+          {{"bufferView", 4}, {"componentType", 5126}, {"count", 8}, {"type", "VEC4"}}}},
+        {"extensionsUsed", {"KHR_texture_transform"}}};
     std::ofstream(dir.file("textured.gltf")) << doc.dump();
     nlohmann::json card = {
         {"gltf", "textured.gltf"},

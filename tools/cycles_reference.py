@@ -140,7 +140,9 @@ def load_card(args):
 def write_tagged_copy(path, doc, binary, directory):
     """A copy of the glTF whose materials (one added for primitives without one) and punctual lights
     are named by index, so that the importer's Blender materials and lights can be told apart
-    exactly, and whose nodes outside the scene are empty. External URIs made absolute."""
+    exactly, without what iblab ignores and the importer would render (vertex colours, base colour
+    textures on TEXCOORD_1+, texture transforms, nodes outside the scene). External URIs made
+    absolute."""
     doc = json.loads(json.dumps(doc))
     materials = doc.setdefault("materials", [])
     for i, m in enumerate(materials):
@@ -152,6 +154,16 @@ def write_tagged_copy(path, doc, binary, directory):
     for mesh in doc.get("meshes", []):
         for prim in mesh.get("primitives", []):
             prim.setdefault("material", default_index)
+            # iblab reads no vertex colours (the importer would multiply COLOR_0 into the colour)
+            for key in [k for k in prim.get("attributes", {}) if k.startswith("COLOR_")]:
+                del prim["attributes"][key]
+    for m in materials:
+        # nor a base colour texture on another UV set, nor a texture transform
+        texture = m.get("pbrMetallicRoughness", {}).get("baseColorTexture")
+        if texture is not None:
+            if texture.get("texCoord", 0) != 0:
+                del m["pbrMetallicRoughness"]["baseColorTexture"]
+            texture.get("extensions", {}).pop("KHR_texture_transform", None)
     for i, light in enumerate(doc.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])):
         light["name"] = LIGHT_PREFIX + str(i)
     # The importer brings in every node, those outside the scene too; iblab renders the scene's
