@@ -9,6 +9,7 @@
 // - A base colour texture, filtered bilinearly: decoded to linear before filtering (Cycles
 //   filters a byte sRGB image as encoded: that fails it, 30 standard errors off); the vertex
 //   colours and the texture transform iblab ignores, ignored (the importer applies both).
+// - Tinted glass: the refraction tinted, not the reflection.
 // Skipped without Blender (make bench-deps installs Debian's).
 #include <OpenImageIO/imageio.h>
 #include <fmt/core.h>
@@ -220,6 +221,27 @@ TEST(cycles_reference, filters_base_colour_textures_as_iblab_does) {
     write_textured_scene(dir);
     if (HasFatalFailure()) return;
     expect_agreement(render_both(dir, dir.file("textured.json"), 128), 0.01, 0.1);
+}
+
+// The study's glass sphere on a floor, its glass tinted: iblab tints what it refracts, not what
+// it reflects (Cycles' Glass BSDF tints both: that fails it).
+TEST(cycles_reference, tints_glass_as_iblab_does) {
+    SKIP_WITHOUT_BLENDER();
+    temp_dir dir;
+    const fs::path study = fs::path(IBLAB_SCENES) / "study";
+    nlohmann::json doc = nlohmann::json::parse(std::ifstream(study / "glass_sphere.gltf"));
+    fs::copy_file(study / "meshes.bin", dir.path / "meshes.bin");
+    nlohmann::json& glass = doc["materials"][1];
+    ASSERT_TRUE(glass["extensions"].contains("KHR_materials_transmission"));
+    glass["pbrMetallicRoughness"]["baseColorFactor"] = {0.3, 0.6, 1.0, 1.0};
+    std::ofstream(dir.file("tinted.gltf")) << doc.dump();
+    nlohmann::json card = nlohmann::json::parse(std::ifstream(fs::path(IBLAB_SCENES) / "glass_sphere.json"));
+    card["gltf"] = "tinted.gltf";
+    card["environment"]["file"] =
+        (fs::path(IBLAB_SCENES) / card["environment"]["file"].get<std::string>()).string();
+    card["film"] = {{"width", 80}, {"height", 60}};
+    std::ofstream(dir.file("tinted.json")) << card.dump();
+    expect_agreement(render_both(dir, dir.file("tinted.json"), 128), 0.01, 0.05);
 }
 
 }  // namespace

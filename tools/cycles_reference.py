@@ -13,12 +13,14 @@ means is set here from the glTF JSON and the card, so that Cycles renders the co
 
 - materials (section 4): Lambertian -> Diffuse BSDF (roughness 0); mirror -> Glossy BSDF, Sharp;
   glossy metal -> Glossy BSDF, GGX, roughness r (Cycles' alpha = r^2, as glTF's); transmission ->
-  Glass BSDF, Sharp, IOR from KHR_materials_ior (default 1.5); no material -> Lambertian 0.8.
+  Glass BSDF, Sharp, IOR from KHR_materials_ior (default 1.5), or where the glass is tinted a
+  tinted Refraction BSDF and a white Glossy BSDF, Sharp, mixed by a Fresnel node (iblab tints
+  the transmission only; Cycles' Glass BSDF would tint the reflection too); no material ->
+  Lambertian 0.8.
   The colour is the base colour factor, times the importer's base colour texture chain if any,
   its byte sRGB images decoded to linear float texel by texel (so filtered as iblab filters).
-  Cycles 3.4 has no dispersion: KHR_materials_dispersion is ignored with a warning. Cycles'
-  Glass BSDF tints reflection and transmission by the colour (iblab: transmission only), and
-  its GGX uses the separable Smith G (iblab: height-correlated).
+  Cycles 3.4 has no dispersion: KHR_materials_dispersion is ignored with a warning. Cycles' GGX
+  uses the separable Smith G (iblab: height-correlated).
 - punctual lights (section 4): directional -> Sun of strength = intensity (the irradiance it
   gives), angle 0; point -> Point of power 4 pi x intensity (its radiant intensity), radius 0;
   times the colour; not the importer's 683 lm/W. Spot lights and range are ignored, as by iblab.
@@ -306,6 +308,7 @@ def replace_material(mat, kind, color, roughness, ior, direct):
             tree.nodes.remove(n)
     out = tree.nodes.new("ShaderNodeOutputMaterial")
     out.target = "CYCLES"
+    surface = None  # the BSDF's output, unless a mix of two
     if kind == "lambertian":
         bsdf = tree.nodes.new("ShaderNodeBsdfDiffuse")
         bsdf.inputs["Roughness"].default_value = 0.0
@@ -313,6 +316,25 @@ def replace_material(mat, kind, color, roughness, ior, direct):
         bsdf = tree.nodes.new("ShaderNodeBsdfGlossy")
         bsdf.distribution = "SHARP" if kind == "mirror" else "GGX"
         bsdf.inputs["Roughness"].default_value = roughness
+    elif color_source is not None or list(color) != [1.0, 1.0, 1.0]:  # tinted glass
+        # iblab's dielectric tints the refraction only, where Cycles' Glass BSDF tints both ways:
+        # so the refraction (tinted) and a white reflection, mixed by the exact Fresnel
+        # reflectance of the shading normal (1 in total internal reflection). Cycles samples the
+        # mix less well than its Glass BSDF (15% more variance per sample on a tinted glass
+        # sphere), so clear glass keeps the Glass BSDF, which is the same for it.
+        bsdf = tree.nodes.new("ShaderNodeBsdfRefraction")
+        bsdf.distribution = "SHARP"
+        bsdf.inputs["IOR"].default_value = ior
+        reflection = tree.nodes.new("ShaderNodeBsdfGlossy")
+        reflection.distribution = "SHARP"
+        reflection.inputs["Color"].default_value = [1.0, 1.0, 1.0, 1.0]
+        fresnel = tree.nodes.new("ShaderNodeFresnel")
+        fresnel.inputs["IOR"].default_value = ior
+        split = tree.nodes.new("ShaderNodeMixShader")
+        tree.links.new(fresnel.outputs["Fac"], split.inputs["Fac"])
+        tree.links.new(bsdf.outputs["BSDF"], split.inputs[1])
+        tree.links.new(reflection.outputs["BSDF"], split.inputs[2])
+        surface = split.outputs["Shader"]
     else:
         bsdf = tree.nodes.new("ShaderNodeBsdfGlass")
         bsdf.distribution = "SHARP"
@@ -320,8 +342,10 @@ def replace_material(mat, kind, color, roughness, ior, direct):
     bsdf.inputs["Color"].default_value = list(color) + [1.0]
     if color_source is not None:
         tree.links.new(color_source, bsdf.inputs["Color"])
+    if surface is None:
+        surface = bsdf.outputs["BSDF"]
     if not direct:
-        tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
+        tree.links.new(surface, out.inputs["Surface"])
         return
     light_path = tree.nodes.new("ShaderNodeLightPath")
     not_singular = tree.nodes.new("ShaderNodeMath")
@@ -336,7 +360,7 @@ def replace_material(mat, kind, color, roughness, ior, direct):
     black.inputs["Strength"].default_value = 0.0
     mix = tree.nodes.new("ShaderNodeMixShader")
     tree.links.new(after_rough_glossy.outputs["Value"], mix.inputs["Fac"])
-    tree.links.new(bsdf.outputs["BSDF"], mix.inputs[1])
+    tree.links.new(surface, mix.inputs[1])
     tree.links.new(black.outputs["Emission"], mix.inputs[2])
     tree.links.new(mix.outputs["Shader"], out.inputs["Surface"])
 
