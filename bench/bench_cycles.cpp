@@ -6,10 +6,11 @@
 //
 // Per scene and integrator:
 // - the reference: two iblab renders of REF_SPP / 2 each (seeds 1001, 1002), cached under the build
-//   folder; their mean is the reference, their difference its noise, taken out of every error
-//   (compare/noise_floor.h: the "corrected" relMSE); the object pixels are those its mesh_id
-//   layer does not mark as background;
-// - the check that the two renderers agree: two Cycles renders of CHECK_SPP / 2 each (also cached)
+//   folder by the scene's content (iblab_key: delete the cache after a change to the renderer); their mean is
+//   the reference, their difference its noise, taken out of every error (compare/noise_floor.h: the
+//   "corrected" relMSE); the object pixels are those its mesh_id layer does not mark as background;
+// - the check that the two renderers agree: two Cycles renders of CHECK_SPP / 2 each (also cached,
+//   by the scene, the script and Blender's version: cycles_key)
 //   against iblab's halves, over the object pixels and per mesh (bench/efficiency.h: their squared
 //   difference with both references' noise taken out, against 3 standard errors);
 // - REPS repetitions of iblab and Cycles at 64 and 256 spp, interleaved (the order swaps every
@@ -35,6 +36,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -45,6 +48,7 @@
 #include "compare/noise_floor.h"
 #include "renderer/error.h"
 #include "renderer/render.h"
+#include "renderer/render_command.h"
 
 namespace {
 
@@ -152,7 +156,26 @@ struct halves {
     image a, b;
 };
 
-// The two halves of a long render, cached under the build folder (delete it after a renderer change).
+// 8 hex digits of a text's hash (libstdc++'s, the same from run to run).
+std::string text_hash(const std::string& text) {
+    size_t h = std::hash<std::string>{}(text);
+    return fmt::format("{:08x}", uint32_t(h ^ (h >> 32)));
+}
+
+// What the cached references depend on besides their name, film, spp and seed, in their file
+// names: the scene's content for both; for Cycles' also the script and Blender's version. A
+// change to iblab's renderer is not seen: delete the cache after one.
+std::string iblab_key(const scene& s) {
+    return text_hash(scene_fingerprint(s));
+}
+std::string cycles_key(const settings& set, const scene& s) {
+    std::ifstream script(std::string(IBLAB_SOURCE_DIR) + "/tools/cycles_reference.py");
+    std::string text((std::istreambuf_iterator<char>(script)), std::istreambuf_iterator<char>());
+    return text_hash(scene_fingerprint(s) + text + blender_version(set.blender));
+}
+
+// The two halves of a long render, cached under the build folder; `what` names the render and
+// its key.
 template <class render_fn>
 halves cached_halves(const settings& set, const std::string& what, int spp, render_fn render_half) {
     fs::create_directories(set.cache);
@@ -230,12 +253,12 @@ void run(const settings& set, const std::string& card, integrator_type integrato
     fmt::print("\n{}: {}, {}x{}, load average {}\n", fs::path(card).filename().string(),
                to_string(integrator), set.width, set.height, load_average());
     image mesh_ids;
-    halves ref =
-        cached_halves(set, "iblab_" + name, set.ref_spp / 2, [&](uint64_t seed, const std::string& tmp) {
-            timed_render r = render_iblab(s, integrator, set.ref_spp / 2, seed, &mesh_ids);
-            write_exr(tmp, {{"", &r.beauty}, {"mesh_id", &mesh_ids}});
-        });
-    fs::path ids_file = set.cache / fmt::format("iblab_{}_{}x{}_{}spp_seed1001.exr", name, set.width,
+    const std::string iblab_what = "iblab_" + name + "_" + iblab_key(s);
+    halves ref = cached_halves(set, iblab_what, set.ref_spp / 2, [&](uint64_t seed, const std::string& tmp) {
+        timed_render r = render_iblab(s, integrator, set.ref_spp / 2, seed, &mesh_ids);
+        write_exr(tmp, {{"", &r.beauty}, {"mesh_id", &mesh_ids}});
+    });
+    fs::path ids_file = set.cache / fmt::format("{}_{}x{}_{}spp_seed1001.exr", iblab_what, set.width,
                                                 set.height, set.ref_spp / 2);
     mesh_ids = *read_layer(ids_file.string(), "mesh_id");
     pixel_mask objects(mesh_ids.data.size());
@@ -244,10 +267,10 @@ void run(const settings& set, const std::string& card, integrator_type integrato
     fmt::print("reference: iblab, 2 x {} spp, {} object pixels, its own relMSE {:.3e}\n", set.ref_spp / 2,
                own.pixels, own.relmse.floor);
 
-    halves cycles_ref =
-        cached_halves(set, "cycles_" + name, set.check_spp / 2, [&](uint64_t seed, const std::string& tmp) {
-            render_cycles(set, card, integrator, set.check_spp / 2, seed, tmp);
-        });
+    halves cycles_ref = cached_halves(set, "cycles_" + name + "_" + cycles_key(set, s), set.check_spp / 2,
+                                      [&](uint64_t seed, const std::string& tmp) {
+                                          render_cycles(set, card, integrator, set.check_spp / 2, seed, tmp);
+                                      });
     std::vector<named_mask> meshes = mesh_masks(s, mesh_ids);
     bench::agreement agreement = check_agreement(ref, cycles_ref, meshes, objects);
 

@@ -38,7 +38,7 @@ std::pair<int, int> parse_sample_range(const std::string& text) {
 
 namespace {
 
-// FNV-1a over the bytes of what the scene renders: geometry, materials, lights, camera, map.
+// FNV-1a over bytes.
 struct fingerprint {
     uint64_t h = 1469598103934665603ull;
     void add(const void* data, size_t size) {
@@ -50,6 +50,8 @@ struct fingerprint {
         add(v.data(), v.size() * sizeof(T));
     }
 };
+
+}  // namespace
 
 std::string scene_fingerprint(const scene& s) {
     fingerprint f;
@@ -79,6 +81,8 @@ std::string scene_fingerprint(const scene& s) {
     f.add(&s.env.rotation_deg, sizeof s.env.rotation_deg);
     return fmt::format("{:016x}", f.h);
 }
+
+namespace {
 
 nlohmann::json render_info(const scene& s, const render_command_options& options,
                            const render_result& result) {

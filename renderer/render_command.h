@@ -30,6 +30,10 @@ struct render_command_result {
 /// "A:B" (0 <= A < B): the sample indices A .. B-1. Throws iblab::error naming --sample-range.
 std::pair<int, int> parse_sample_range(const std::string& text);
 
+/// 16 hex digits of FNV-1a over what the scene renders: geometry, materials, textures, lights,
+/// camera, map.
+std::string scene_fingerprint(const scene& s);
+
 /// What a render is of: scene (its path and a fingerprint of its content), film, seed, options
 /// and spp. Partial renders and checkpoints carry it; parts that differ in it do not merge.
 nlohmann::json render_identity(const scene& s, const render_command_options& options);
