@@ -32,7 +32,6 @@
 // glossy_metal.json: diffuse under a sun, glass, a mirror, and rough metal).
 #include <fmt/core.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -44,6 +43,7 @@
 #include <thread>
 
 #include "bench/bench_common.h"
+#include "bench/cycles_reference.h"
 #include "bench/efficiency.h"
 #include "compare/noise_floor.h"
 #include "renderer/error.h"
@@ -57,34 +57,18 @@ namespace fs = std::filesystem;
 
 struct settings {
     int width = 160, height = 120, ref_spp = 4096, check_spp = 1024, reps = 3;
-    std::string blender;
+    std::string blender, blender_version;
+    std::string script_text;  // tools/cycles_reference.py, which Cycles' references depend on
     std::vector<std::string> cards;
     fs::path cache = fs::path(IBLAB_BUILD_DIR) / "cycles_bench";
 };
 
 constexpr std::array timed_spps = {64, 256};
 
-std::string shell_quoted(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
-
-// BLENDER, or the first executable `blender` on PATH; empty if neither.
-std::string find_blender() {
-    if (const char* b = getenv("BLENDER")) return access(b, X_OK) == 0 ? b : "";
-    std::stringstream path(getenv("PATH") ? getenv("PATH") : "");
-    for (std::string dir; std::getline(path, dir, ':');) {
-        std::string candidate = dir + "/blender";
-        if (!dir.empty() && access(candidate.c_str(), X_OK) == 0) return candidate;
-    }
-    return "";
-}
-
 // The first line of `blender --version`.
 std::string blender_version(const std::string& blender) {
     std::string line;
-    if (FILE* out = popen((shell_quoted(blender) + " --version 2>/dev/null").c_str(), "r")) {
+    if (FILE* out = popen((bench::shell_quoted(blender) + " --version 2>/dev/null").c_str(), "r")) {
         char buffer[256];
         if (fgets(buffer, sizeof buffer, out)) line = buffer;
         pclose(out);
@@ -134,14 +118,12 @@ timed_render render_iblab(const scene& s, integrator_type integrator, int spp, u
 timed_render render_cycles(const settings& set, const std::string& card, integrator_type integrator, int spp,
                            uint64_t seed, const fs::path& output) {
     fs::path log = output.string() + ".log", stats = output.string() + ".stats.json";
-    std::string command = fmt::format(
-        "{} -b --factory-startup --python-exit-code 1 -P {} -- {} --width {} --height {} --spp {} --seed "
-        "{}{} "
-        "-o {} --stats {} > {} 2>&1",
-        shell_quoted(set.blender), shell_quoted(std::string(IBLAB_SOURCE_DIR) + "/tools/cycles_reference.py"),
-        shell_quoted(card), set.width, set.height, spp, seed,
-        integrator == integrator_type::direct ? " --direct" : "", shell_quoted(output.string()),
-        shell_quoted(stats.string()), shell_quoted(log.string()));
+    std::string command = bench::cycles_reference_command(
+        set.blender, card,
+        fmt::format("--width {} --height {} --spp {} --seed {}{} -o {} --stats {}", set.width, set.height,
+                    spp, seed, integrator == integrator_type::direct ? " --direct" : "",
+                    bench::shell_quoted(output.string()), bench::shell_quoted(stats.string())),
+        log.string());
     if (std::system(command.c_str()) != 0)
         throw error(
             card, fmt::format("Blender failed rendering {} (its output: {})", output.string(), log.string()));
@@ -163,15 +145,13 @@ std::string text_hash(const std::string& text) {
 }
 
 // What the cached references depend on besides their name, film, spp and seed, in their file
-// names: the scene's content for both; for Cycles' also the script and Blender's version. A
-// change to iblab's renderer is not seen: delete the cache after one.
-std::string iblab_key(const scene& s) {
-    return text_hash(scene_fingerprint(s));
+// names: the scene's content (scene_fingerprint) for both; for Cycles' also the script and
+// Blender's version. A change to iblab's renderer is not seen: delete the cache after one.
+std::string iblab_key(const std::string& fingerprint) {
+    return text_hash(fingerprint);
 }
-std::string cycles_key(const settings& set, const scene& s) {
-    std::ifstream script(std::string(IBLAB_SOURCE_DIR) + "/tools/cycles_reference.py");
-    std::string text((std::istreambuf_iterator<char>(script)), std::istreambuf_iterator<char>());
-    return text_hash(scene_fingerprint(s) + text + blender_version(set.blender));
+std::string cycles_key(const settings& set, const std::string& fingerprint) {
+    return text_hash(fingerprint + set.script_text + set.blender_version);
 }
 
 // The two halves of a long render, cached under the build folder; `what` names the render and
@@ -253,7 +233,8 @@ void run(const settings& set, const std::string& card, integrator_type integrato
     fmt::print("\n{}: {}, {}x{}, load average {}\n", fs::path(card).filename().string(),
                to_string(integrator), set.width, set.height, load_average());
     image mesh_ids;
-    const std::string iblab_what = "iblab_" + name + "_" + iblab_key(s);
+    const std::string fingerprint = scene_fingerprint(s);
+    const std::string iblab_what = "iblab_" + name + "_" + iblab_key(fingerprint);
     halves ref = cached_halves(set, iblab_what, set.ref_spp / 2, [&](uint64_t seed, const std::string& tmp) {
         timed_render r = render_iblab(s, integrator, set.ref_spp / 2, seed, &mesh_ids);
         write_exr(tmp, {{"", &r.beauty}, {"mesh_id", &mesh_ids}});
@@ -267,8 +248,8 @@ void run(const settings& set, const std::string& card, integrator_type integrato
     fmt::print("reference: iblab, 2 x {} spp, {} object pixels, its own relMSE {:.3e}\n", set.ref_spp / 2,
                own.pixels, own.relmse.floor);
 
-    halves cycles_ref = cached_halves(set, "cycles_" + name + "_" + cycles_key(set, s), set.check_spp / 2,
-                                      [&](uint64_t seed, const std::string& tmp) {
+    halves cycles_ref = cached_halves(set, "cycles_" + name + "_" + cycles_key(set, fingerprint),
+                                      set.check_spp / 2, [&](uint64_t seed, const std::string& tmp) {
                                           render_cycles(set, card, integrator, set.check_spp / 2, seed, tmp);
                                       });
     std::vector<named_mask> meshes = mesh_masks(s, mesh_ids);
@@ -371,13 +352,16 @@ void run(const settings& set, const std::string& card, integrator_type integrato
 
 int main() {
     settings set;
-    set.blender = find_blender();
+    set.blender = bench::find_blender();
     if (set.blender.empty()) {
         fmt::print(
             "bench_cycles: Blender not found (BLENDER or `blender` on PATH; make bench-deps installs it): "
             "skipped\n");
         return 0;
     }
+    set.blender_version = blender_version(set.blender);
+    std::ifstream script(std::string(IBLAB_SOURCE_DIR) + "/tools/cycles_reference.py");
+    set.script_text.assign(std::istreambuf_iterator<char>(script), std::istreambuf_iterator<char>());
     if (const char* size = getenv("BENCH_CYCLES_SIZE")) std::sscanf(size, "%dx%d", &set.width, &set.height);
     if (const char* spp = getenv("BENCH_CYCLES_REF_SPP")) set.ref_spp = std::max(2, std::atoi(spp));
     if (const char* spp = getenv("BENCH_CYCLES_CHECK_SPP")) set.check_spp = std::max(2, std::atoi(spp));
@@ -392,7 +376,7 @@ int main() {
     fmt::print(
         "bench_cycles on {}, {} threads, {} Cycles on the CPU, reference 2 x {} spp, Cycles' check "
         "2 x {} spp, {} repetitions\n",
-        cpu_model(), std::thread::hardware_concurrency(), blender_version(set.blender), set.ref_spp / 2,
+        cpu_model(), std::thread::hardware_concurrency(), set.blender_version, set.ref_spp / 2,
         set.check_spp / 2, set.reps);
     try {
         for (const std::string& card : set.cards)

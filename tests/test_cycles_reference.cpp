@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/cycles_reference.h"
 #include "bench/efficiency.h"
 #include "renderer/image.h"
 #include "tests/temp_files.h"
@@ -34,10 +35,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::temp_dir;
-
-std::string blender_path() {
-    return getenv("BLENDER") ? getenv("BLENDER") : "/usr/bin/blender";
-}
 
 // The study's diffuse scene (ground, walls, bunny, ball) lit by a warm sun and a bluish point
 // light, with a second point light on a node outside the scene and a spot light in it.
@@ -90,11 +87,10 @@ both_renders render_both(const temp_dir& dir, const std::string& card, int spp) 
         out.iblab_err += r.err;
         if (std::optional<image> i = read_layer(file, "")) out.iblab.push_back(std::move(*i));
         file = dir.file(fmt::format("cycles{}.exr", seed));
-        std::string command = fmt::format(
-            "'{}' -b --factory-startup --python-exit-code 1 -P '{}/tools/cycles_reference.py' -- '{}' --spp "
-            "{} "
-            "--seed {} --direct -o '{}' > '{}' 2>&1",
-            blender_path(), IBLAB_SOURCE_DIR, card, spp, seed, file, dir.file("cycles.log"));
+        std::string command = bench::cycles_reference_command(
+            bench::find_blender(), card,
+            fmt::format("--spp {} --seed {} --direct -o {}", spp, seed, bench::shell_quoted(file)),
+            dir.file("cycles.log"));
         EXPECT_EQ(std::system(command.c_str()), 0) << "Blender failed: see " << dir.file("cycles.log");
         if (std::optional<image> i = read_layer(file, "")) out.cycles.push_back(std::move(*i));
     }
@@ -121,9 +117,9 @@ void expect_agreement(const both_renders& r, double tolerance, double lit) {
                                   << " (measured " << g.measured << ", noise " << g.noise << ")";
 }
 
-#define SKIP_WITHOUT_BLENDER()       \
-    if (!fs::exists(blender_path())) \
-    GTEST_SKIP() << blender_path() << " is not installed (make bench-deps installs Debian's blender)"
+#define SKIP_WITHOUT_BLENDER()         \
+    if (bench::find_blender().empty()) \
+    GTEST_SKIP() << "Blender is not installed (BLENDER or `blender` on PATH; make bench-deps installs it)"
 
 TEST(cycles_reference, renders_punctual_lights_as_iblab_does) {
     SKIP_WITHOUT_BLENDER();
