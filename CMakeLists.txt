@@ -30,10 +30,16 @@ foreach(property INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTOR
   endif()
 endforeach()
 
+# the parts, from the bottom up: each uses only those above it here
+add_subdirectory(core)
+add_subdirectory(scene)
 add_subdirectory(renderer)
 add_subdirectory(approx)
-add_subdirectory(farm)
 add_subdirectory(compare)
+add_subdirectory(fit)
+add_subdirectory(farm)
+add_subdirectory(sweep)
+add_subdirectory(study)
 add_subdirectory(cli)
 
 option(IBLAB_FUZZ "libFuzzer targets (clang)" OFF)

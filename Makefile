@@ -73,7 +73,7 @@ mutants: build test-deps
 
 # The code keeps the checked-in .clang-format.
 format-check: deps
-	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h' 2>/dev/null || find renderer cli tests bench -name '*.cpp' -o -name '*.h')
+	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h' 2>/dev/null || find core scene renderer approx compare fit farm sweep study cli tests bench fuzz -name '*.cpp' -o -name '*.h')
 
 bench: build bench-deps
 	$(BUILD)/bench_render

@@ -14,13 +14,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "renderer/error.h"
+#include "core/error.h"
+#include "core/output_files.h"
+#include "core/stopwatch.h"
+#include "core/version.h"
 #include "renderer/integrator.h"
-#include "renderer/output_files.h"
 #include "renderer/rng.h"
 #include "renderer/sampling.h"
-#include "renderer/stopwatch.h"
-#include "version.h"
 
 namespace iblab {
 

@@ -1,9 +1,9 @@
 #include "approx/approx_command.h"
 
-#include "renderer/error.h"
-#include "renderer/output_files.h"
+#include "core/error.h"
+#include "core/output_files.h"
+#include "core/version.h"
 #include "renderer/render_command.h"
-#include "version.h"
 
 namespace iblab {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "approx/approx_render.h"
-#include "renderer/scene.h"
+#include "scene/scene.h"
 
 namespace iblab {
 

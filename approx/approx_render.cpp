@@ -13,10 +13,10 @@
 #include "approx/glossy_prefilter.h"
 #include "approx/irradiance_convolve.h"
 #include "approx/sh9.h"
-#include "renderer/dispersion.h"
+#include "core/stopwatch.h"
 #include "renderer/integrator.h"
 #include "renderer/render.h"
-#include "renderer/stopwatch.h"
+#include "scene/dispersion.h"
 
 namespace iblab {
 

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "approx/sh9.h"
+#include "core/enum_names.h"
+#include "core/image.h"
 #include "renderer/bvh.h"
-#include "renderer/enum_names.h"
-#include "renderer/image.h"
 
 namespace iblab {
 

@@ -3,7 +3,7 @@
 // truth reads the nearest texel; the difference is part of an approximation's error.)
 #pragma once
 
-#include "renderer/envmap.h"
+#include "scene/envmap.h"
 
 namespace iblab {
 

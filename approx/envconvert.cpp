@@ -5,11 +5,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "renderer/error.h"
-#include "renderer/image.h"
-#include "renderer/output_files.h"
-#include "renderer/stopwatch.h"
-#include "version.h"
+#include "core/error.h"
+#include "core/image.h"
+#include "core/output_files.h"
+#include "core/stopwatch.h"
+#include "core/version.h"
 
 namespace iblab {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "renderer/envmap.h"
+#include "scene/envmap.h"
 
 namespace iblab {
 

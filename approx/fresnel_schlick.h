@@ -2,7 +2,7 @@
 // F = f + (1 - f)(1 - cos)^p with f = ((1 - eta) / (1 + eta))^2, eta = n1 / n2, p = 5 by
 // default (the lecture used 10). Leaving the denser medium, cos is that of the transmitted
 // angle, and F = 1 under total internal reflection. A template over eta's scalar type, so that
-// compare/'s fit differentiates this very formula (Ceres' Jet); cos_i and power convert to it.
+// fit/'s Fresnel fit differentiates this very formula (Ceres' Jet); cos_i and power convert to it.
 #pragma once
 
 #include <cmath>

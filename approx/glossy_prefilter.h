@@ -4,7 +4,7 @@
 // each direction l is weighted by D(h) (n.l), h halfway between r and l, normalized (Karis 2013).
 #pragma once
 
-#include "renderer/envmap.h"
+#include "scene/envmap.h"
 
 namespace iblab {
 

@@ -3,11 +3,11 @@
 #include <fmt/core.h>
 
 #include "approx/irradiance_convolve.h"
-#include "renderer/error.h"
-#include "renderer/image.h"
-#include "renderer/output_files.h"
-#include "renderer/stopwatch.h"
-#include "version.h"
+#include "core/error.h"
+#include "core/image.h"
+#include "core/output_files.h"
+#include "core/stopwatch.h"
+#include "core/version.h"
 
 namespace iblab {
 

@@ -3,7 +3,7 @@
 // angle. Brute force, and the oracle the 9-term approximation is held against.
 #pragma once
 
-#include "renderer/envmap.h"
+#include "scene/envmap.h"
 
 namespace iblab {
 

@@ -5,8 +5,8 @@
 #include <array>
 #include <string>
 
-#include "renderer/enum_names.h"
-#include "renderer/envmap.h"
+#include "core/enum_names.h"
+#include "scene/envmap.h"
 
 namespace iblab {
 

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "renderer/envmap.h"
+#include "scene/envmap.h"
 
 namespace iblab {
 

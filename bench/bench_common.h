@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "core/cpu_model.h"
+#include "core/stopwatch.h"
 #include "renderer/bvh.h"
-#include "renderer/cpu_model.h"
-#include "renderer/stopwatch.h"
 
 namespace iblab::bench {
 

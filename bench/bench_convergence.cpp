@@ -20,8 +20,8 @@
 #include <fstream>
 
 #include "bench/bench_common.h"
+#include "core/stopwatch.h"
 #include "renderer/render.h"
-#include "renderer/stopwatch.h"
 
 namespace {
 

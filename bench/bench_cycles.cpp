@@ -46,7 +46,7 @@
 #include "bench/cycles_reference.h"
 #include "bench/efficiency.h"
 #include "compare/noise_floor.h"
-#include "renderer/error.h"
+#include "core/error.h"
 #include "renderer/render.h"
 #include "renderer/render_command.h"
 
@@ -67,13 +67,9 @@ constexpr std::array timed_spps = {64, 256};
 
 // The first line of `blender --version`.
 std::string blender_version(const std::string& blender) {
-    std::string line;
-    if (FILE* out = popen((bench::shell_quoted(blender) + " --version 2>/dev/null").c_str(), "r")) {
-        char buffer[256];
-        if (fgets(buffer, sizeof buffer, out)) line = buffer;
-        pclose(out);
-    }
-    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    std::string out = run_process({.argv = {blender, "--version"}, .out = to_pipe(), .err = to_null()}).out;
+    std::string line = out.substr(0, out.find('\n'));
+    while (!line.empty() && line.back() == '\r') line.pop_back();
     return line.empty() ? "Blender (version unknown)" : line;
 }
 
@@ -118,13 +114,12 @@ timed_render render_iblab(const scene& s, integrator_type integrator, int spp, u
 timed_render render_cycles(const settings& set, const std::string& card, integrator_type integrator, int spp,
                            uint64_t seed, const fs::path& output) {
     fs::path log = output.string() + ".log", stats = output.string() + ".stats.json";
-    std::string command = bench::cycles_reference_command(
-        set.blender, card,
-        fmt::format("--width {} --height {} --spp {} --seed {}{} -o {} --stats {}", set.width, set.height,
-                    spp, seed, integrator == integrator_type::direct ? " --direct" : "",
-                    bench::shell_quoted(output.string()), bench::shell_quoted(stats.string())),
-        log.string());
-    if (std::system(command.c_str()) != 0)
+    std::vector<std::string> arguments = {
+        "--width", std::to_string(set.width), "--height", std::to_string(set.height),
+        "--spp",   std::to_string(spp),       "--seed",   std::to_string(seed),
+        "-o",      output.string(),           "--stats",  stats.string()};
+    if (integrator == integrator_type::direct) arguments.push_back("--direct");
+    if (bench::run_cycles_reference(set.blender, card, arguments, log.string()) != 0)
         throw error(
             card, fmt::format("Blender failed rendering {} (its output: {})", output.string(), log.string()));
     nlohmann::json j = nlohmann::json::parse(std::ifstream(stats));

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "compare/metrics.h"
-#include "renderer/error.h"
-#include "renderer/image.h"
+#include "core/error.h"
+#include "core/image.h"
 
 namespace iblab::bench {
 

@@ -1,3 +1,3 @@
 add_executable(iblab main.cpp)
-target_link_libraries(iblab PRIVATE iblab_farm iblab_compare iblab_approx iblab_renderer CLI11::CLI11)
+target_link_libraries(iblab PRIVATE iblab_study CLI11::CLI11)
 set_target_properties(iblab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -10,12 +10,12 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/noise_floor.h"
-#include "renderer/error.h"
-#include "renderer/output_files.h"
+#include "core/error.h"
+#include "core/output_files.h"
+#include "core/stopwatch.h"
+#include "core/version.h"
 #include "renderer/render.h"
 #include "renderer/render_command.h"
-#include "renderer/stopwatch.h"
-#include "version.h"
 
 namespace iblab {
 

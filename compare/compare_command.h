@@ -10,7 +10,7 @@
 #include "compare/image_ops.h"
 #include "compare/metrics.h"
 #include "compare/noise_floor.h"
-#include "renderer/enum_names.h"
+#include "core/enum_names.h"
 
 namespace iblab {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/error.h"
+#include "core/error.h"
 
 namespace iblab {
 

@@ -5,8 +5,8 @@
 
 #include <optional>
 
-#include "renderer/enum_names.h"
-#include "renderer/image.h"
+#include "core/enum_names.h"
+#include "core/image.h"
 
 namespace iblab {
 

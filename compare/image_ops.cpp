@@ -9,7 +9,7 @@
 #include <cctype>
 #include <cmath>
 
-#include "renderer/error.h"
+#include "core/error.h"
 
 namespace iblab {
 

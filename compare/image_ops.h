@@ -1,5 +1,5 @@
 // What compare/ takes from OpenImageIO (the only file of compare that touches it): display-referred
-// (LDR) images decoded by their colour space (the file read by renderer/image.h), its image
+// (LDR) images decoded by their colour space (the file read by core/image.h), its image
 // comparison and its perceptually uniform colour maps.
 #pragma once
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "renderer/enum_names.h"
-#include "renderer/image.h"
+#include "core/enum_names.h"
+#include "core/image.h"
 
 namespace iblab {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "renderer/error.h"
+#include "core/error.h"
 
 namespace iblab {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "compare/flip.h"
-#include "renderer/image.h"
+#include "core/image.h"
 
 namespace iblab {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "renderer/error.h"
+#include "core/error.h"
 
 namespace iblab {
 

@@ -1,5 +1,4 @@
+# Reference sets over many machines: the plan, a local process pool, Slurm job arrays, status.
 add_library(iblab_farm
-  completion.cpp local_engine.cpp plan.cpp process.cpp references.cpp slurm_engine.cpp status.cpp
-  farm_command.cpp)
-target_link_libraries(iblab_farm
-  PUBLIC iblab_renderer nlohmann_json::nlohmann_json fmt::fmt)
+  completion.cpp farm_command.cpp local_engine.cpp plan.cpp references.cpp slurm_engine.cpp status.cpp)
+target_link_libraries(iblab_farm PUBLIC iblab_renderer)

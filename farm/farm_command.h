@@ -4,9 +4,9 @@
 #include <array>
 #include <string>
 
+#include "core/enum_names.h"
 #include "farm/local_engine.h"
 #include "farm/slurm_engine.h"
-#include "renderer/enum_names.h"
 
 namespace iblab {
 

@@ -1,7 +1,6 @@
 #include "farm/local_engine.h"
 
 #include <fmt/core.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -10,10 +9,10 @@
 #include <fstream>
 #include <thread>
 
+#include "core/error.h"
+#include "core/process.h"
+#include "core/stopwatch.h"
 #include "farm/completion.h"
-#include "farm/process.h"
-#include "renderer/error.h"
-#include "renderer/stopwatch.h"
 
 namespace fs = std::filesystem;
 
@@ -111,7 +110,7 @@ local_run_result run_local(const farm_plan& plan, const local_run_options& optio
                                      t.attempts, shell_command_line(argv_of(t))));
         pid_t pid = 0;
         try {
-            pid = spawn_logged(argv_of(t), log);
+            pid = start_process({.argv = argv_of(t), .out = appended_to(log), .err = to_stdout()});
         } catch (const error& e) {
             append_line(log, fmt::format("iblab farm: {}", e.what()));
             return std::optional<running_task>{};
@@ -159,12 +158,10 @@ local_run_result run_local(const farm_plan& plan, const local_run_options& optio
         }
         bool reaped = false;
         for (size_t i = 0; i < running.size();) {
-            int wait_status = 0;
-            pid_t done = waitpid(running[i].pid, &wait_status, WNOHANG);
-            if (done == running[i].pid || (done < 0 && errno == ECHILD)) {
+            if (std::optional<int> status = exit_status_if_ended(running[i].pid)) {
                 task t = running[i].t;
                 running.erase(running.begin() + long(i));
-                finished(t, done < 0 ? -1 : exit_status(wait_status));
+                finished(t, *status);
                 reaped = true;
             } else {
                 ++i;

@@ -6,12 +6,12 @@
 #include <fstream>
 #include <set>
 
-#include "farm/process.h"
-#include "renderer/error.h"
+#include "core/error.h"
+#include "core/output_files.h"
+#include "core/process.h"
+#include "core/version.h"
 #include "renderer/integrator.h"
-#include "renderer/output_files.h"
 #include "renderer/render.h"
-#include "version.h"
 
 namespace fs = std::filesystem;
 

@@ -4,9 +4,9 @@
 
 #include <filesystem>
 
+#include "core/error.h"
 #include "farm/completion.h"
 #include "farm/plan.h"
-#include "renderer/error.h"
 
 namespace iblab {
 

@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/error.h"
+#include "core/output_files.h"
+#include "core/process.h"
 #include "farm/completion.h"
-#include "farm/process.h"
 #include "farm/status.h"
-#include "renderer/error.h"
-#include "renderer/output_files.h"
 
 namespace fs = std::filesystem;
 
@@ -48,7 +48,7 @@ std::vector<std::string> common_sbatch_args(const slurm_options& o) {
 }
 
 std::string submit(const std::vector<std::string>& argv) {
-    captured_run r = run_captured(argv);
+    process_result r = run_process({.argv = argv, .out = to_pipe(), .err = to_parent()});
     std::string id = sbatch_job_id(r.out);
     if (r.status != 0 || id.empty())
         throw error("sbatch", fmt::format("{} (exit status {}{}{})", shell_command_line(argv), r.status,
@@ -98,7 +98,7 @@ std::string slurm_shards_script(const farm_plan& plan, const farm_scene& scene, 
                                      half.seed, half.shards.size())));
     s += "case \"${SLURM_ARRAY_TASK_ID:?this script is a Slurm array job}\" in\n";
     for (const farm_shard& sh : half.shards)
-        s += fmt::format("  {}) log={}; command=({}) ;;\n", sh.index, shell_quote(sh.log),
+        s += fmt::format("  {}) log={}; command=({}) ;;\n", sh.index, shell_quoted(sh.log),
                          shell_command_line(sh.argv));
     s += "  *) echo \"iblab farm: no shard $SLURM_ARRAY_TASK_ID in this script\" >&2; exit 2 ;;\n";
     s += "esac\n";
@@ -115,7 +115,7 @@ std::string slurm_merge_script(const farm_plan& plan, const farm_scene& scene, c
                                 fmt::arg("plan", (fs::path(plan.dir) / "plan.json").string()),
                                 fmt::arg("what", fmt::format("Scene {}, seed {}: the merge of its {} shards.",
                                                              scene.name, half.seed, half.shards.size())));
-    s += fmt::format("log={}\ncommand=({})\n", shell_quote(half.log), shell_command_line(half.merge_argv));
+    s += fmt::format("log={}\ncommand=({})\n", shell_quoted(half.log), shell_command_line(half.merge_argv));
     s += "mkdir -p \"$(dirname \"$log\")\"\n";
     s += "echo \"== iblab farm (slurm engine): job ${SLURM_JOB_ID}, restart ${SLURM_RESTART_COUNT:-0}, on "
          "$(hostname): ${command[*]}\" >> \"$log\"\n";

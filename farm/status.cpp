@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/process.h"
 #include "farm/completion.h"
-#include "farm/process.h"
 #include "farm/slurm_engine.h"
 
 namespace fs = std::filesystem;
@@ -69,12 +69,23 @@ std::map<std::string, std::string> parse_squeue(const std::string& out) {
     return states;
 }
 
+namespace {
+
+// every job and array task in the queue, one `id|state|reason` line each
+process_result run_squeue() {
+    return run_process({.argv = {"squeue", "--array", "--noheader", "--format=%i|%T|%r"},
+                        .out = to_pipe(),
+                        .err = to_parent()});
+}
+
+}  // namespace
+
 std::vector<std::string> farm_jobs_in_queue(const farm_plan& plan) {
     bool any = false;
     std::map<std::string, std::string> jobs = submitted_jobs(plan, any);
     std::vector<std::string> queued;
     if (!any || !program_available("squeue")) return queued;
-    captured_run r = run_captured({"squeue", "--array", "--noheader", "--format=%i|%T|%r"});
+    process_result r = run_squeue();
     if (r.status != 0) return queued;
     std::map<std::string, std::string> queue = parse_squeue(r.out);
     for (const auto& [task, job] : jobs)
@@ -93,7 +104,7 @@ farm_status run_status(const farm_plan& plan) {
     } else if (!program_available("squeue")) {
         status.slurm = "squeue is not on PATH: the Slurm jobs' states are unknown";
     } else {
-        captured_run r = run_captured({"squeue", "--array", "--noheader", "--format=%i|%T|%r"});
+        process_result r = run_squeue();
         if (r.status != 0) {
             status.slurm =
                 fmt::format("squeue failed (exit status {}): the Slurm jobs' states are unknown", r.status);

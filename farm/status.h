@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "farm/plan.h"
-#include "renderer/enum_names.h"
 
 namespace iblab {
 

@@ -4,9 +4,9 @@
 #include <array>
 #include <cstring>
 
+#include "core/error.h"
 #include "fuzz/fuzz_input.h"
-#include "renderer/envmap.h"
-#include "renderer/error.h"
+#include "scene/envmap.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static constexpr std::array formats = {"auto", "latlong", "cube", "angular"};

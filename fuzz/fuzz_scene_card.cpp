@@ -1,7 +1,7 @@
 // libFuzzer: a scene card (JSON) naming a good glTF and map. Bad input must throw iblab::error.
+#include "core/error.h"
 #include "fuzz/fuzz_input.h"
-#include "renderer/error.h"
-#include "renderer/scene.h"
+#include "scene/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     iblab::scene_request request;

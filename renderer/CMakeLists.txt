@@ -1,11 +1,8 @@
-configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
-
+# The ground truth's path tracer: BVH (the one Embree file), sampling, BSDFs, integrators, the
+# render and its checkpoints, merges of sample ranges.
 add_library(iblab_renderer
-  bsdf.cpp bvh.cpp camera.cpp env_sampling.cpp envmap.cpp error.cpp gltf.cpp image.cpp
-  cpu_model.cpp integrator.cpp material.cpp math.cpp output_files.cpp render.cpp render_command.cpp rng.cpp sampling.cpp
-  scene_card.cpp memory_limit.cpp merge_command.cpp render_state.cpp)
-target_include_directories(iblab_renderer
-  PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  bsdf.cpp bvh.cpp env_sampling.cpp integrator.cpp merge_command.cpp render.cpp render_command.cpp
+  render_state.cpp rng.cpp sampling.cpp)
 target_link_libraries(iblab_renderer
-  PUBLIC fmt::fmt TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE embree OpenImageIO::OpenImageIO OpenEXR::OpenEXRCore TinyGLTF::TinyGLTF)
+  PUBLIC iblab_scene TBB::tbb nlohmann_json::nlohmann_json
+  PRIVATE embree)

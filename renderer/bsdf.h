@@ -9,7 +9,7 @@
 
 #include <optional>
 
-#include "renderer/material.h"
+#include "scene/material.h"
 
 namespace iblab {
 

@@ -4,7 +4,7 @@
 #include <embree3/rtcore.h>
 #include <fmt/core.h>
 
-#include "renderer/error.h"
+#include "core/error.h"
 
 namespace iblab {
 

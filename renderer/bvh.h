@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "renderer/scene.h"
+#include "scene/scene.h"
 
 namespace iblab {
 

@@ -9,9 +9,9 @@
 #include <span>
 #include <vector>
 
-#include "renderer/envmap.h"
-#include "renderer/huge_pages.h"
+#include "core/huge_pages.h"
 #include "renderer/sampling.h"
+#include "scene/envmap.h"
 
 namespace iblab {
 

@@ -1,6 +1,6 @@
 // Reflection, refraction and the exact unpolarized Fresnel reflectance of a smooth dielectric.
 // eta = n1 / n2 (incident medium over transmitted medium), as in CONVENTIONS.md section 3.
-// cos_transmitted and fresnel_dielectric are templates over the scalar so that compare/'s fit
+// cos_transmitted and fresnel_dielectric are templates over the scalar so that fit/'s Fresnel fit
 // can evaluate them in double and differentiate through them (Ceres' Jet); the scalar is
 // eta's type, and cos_i converts to it.
 #pragma once
@@ -10,7 +10,7 @@
 #include <optional>
 #include <type_traits>
 
-#include "renderer/math.h"
+#include "core/math.h"
 
 namespace iblab {
 

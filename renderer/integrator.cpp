@@ -2,10 +2,10 @@
 
 #include <array>
 
-#include "renderer/dispersion.h"
-#include "renderer/error.h"
-#include "renderer/prefetch.h"
+#include "core/error.h"
+#include "core/prefetch.h"
 #include "renderer/sampling.h"
+#include "scene/dispersion.h"
 
 namespace iblab {
 

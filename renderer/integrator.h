@@ -7,12 +7,12 @@
 #include <cstdint>
 #include <span>
 
+#include "core/enum_names.h"
 #include "renderer/bsdf.h"
 #include "renderer/bvh.h"
-#include "renderer/enum_names.h"
 #include "renderer/env_sampling.h"
 #include "renderer/rng.h"
-#include "renderer/scene.h"
+#include "scene/scene.h"
 
 namespace iblab {
 

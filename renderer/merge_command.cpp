@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "renderer/error.h"
+#include "core/error.h"
+#include "core/version.h"
 #include "renderer/render_command.h"
 #include "renderer/render_state.h"
-#include "version.h"
 
 namespace iblab {
 

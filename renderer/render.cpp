@@ -13,8 +13,8 @@
 #include <chrono>
 #include <thread>
 
-#include "renderer/error.h"
-#include "renderer/stopwatch.h"
+#include "core/error.h"
+#include "core/stopwatch.h"
 
 namespace iblab {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "renderer/enum_names.h"
-#include "renderer/image.h"
+#include "core/enum_names.h"
+#include "core/image.h"
 #include "renderer/integrator.h"
 #include "renderer/render_state.h"
 

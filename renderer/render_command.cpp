@@ -8,12 +8,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "core/error.h"
+#include "core/memory_limit.h"
+#include "core/output_files.h"
+#include "core/version.h"
 #include "renderer/bvh.h"
-#include "renderer/dispersion.h"
-#include "renderer/error.h"
-#include "renderer/memory_limit.h"
-#include "renderer/output_files.h"
-#include "version.h"
+#include "scene/dispersion.h"
 
 namespace iblab {
 

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "renderer/output_files.h"
+#include "core/output_files.h"
 #include "renderer/render.h"
-#include "renderer/scene.h"
+#include "scene/scene.h"
 
 namespace iblab {
 

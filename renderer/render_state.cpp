@@ -5,7 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "renderer/error.h"
+#include "core/error.h"
 #include "renderer/render.h"
 
 namespace iblab {

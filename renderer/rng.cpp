@@ -2,7 +2,7 @@
 
 #include <array>
 
-#include "renderer/error.h"
+#include "core/error.h"
 
 namespace iblab {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <span>
 
-#include "renderer/math.h"
+#include "core/math.h"
 
 namespace iblab {
 

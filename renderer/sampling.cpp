@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "renderer/error.h"
+#include "core/error.h"
 
 namespace iblab {
 

@@ -6,9 +6,9 @@
 #include <span>
 #include <vector>
 
-#include "renderer/huge_pages.h"
-#include "renderer/math.h"
-#include "renderer/prefetch.h"
+#include "core/huge_pages.h"
+#include "core/math.h"
+#include "core/prefetch.h"
 
 namespace iblab {
 

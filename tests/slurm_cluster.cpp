@@ -4,7 +4,6 @@
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -13,8 +12,8 @@
 #include <random>
 #include <thread>
 
+#include "core/process.h"
 #include "farm/local_engine.h"
-#include "farm/process.h"
 
 namespace fs = std::filesystem;
 
@@ -59,11 +58,7 @@ void stop_pid_file(const fs::path& pid_file) {
 // runs a daemon's starter (it forks and exits) with its output in a log, to its exit
 int start_daemon(const std::vector<std::string>& argv, const fs::path& log) {
     try {
-        pid_t pid = spawn_logged(argv, log.string());
-        int status = 0;
-        while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-        }
-        return exit_status(status);
+        return run_process({.argv = argv, .out = appended_to(log.string()), .err = to_stdout()}).status;
     } catch (const std::exception&) {
         return 127;
     }
@@ -157,7 +152,8 @@ slurm_cluster::slurm_cluster(int cpus) {
     // the node idle
     auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < end) {
-        captured_run s = run_captured({"sinfo", "--noheader", "--format=%t"});
+        process_result s = run_process(
+            {.argv = {"sinfo", "--noheader", "--format=%t"}, .out = to_pipe(), .err = to_parent()});
         if (s.status == 0 && s.out.find("idle") != std::string::npos) return;
         std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }

@@ -4,8 +4,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <fstream>
+
+#include "core/process.h"
 
 namespace iblab::testing {
 
@@ -21,10 +22,11 @@ temp_dir::~temp_dir() {
     std::filesystem::remove_all(path);
 }
 
-run_result run_iblab(const std::string& args, const temp_dir& dir) {
+run_result run_iblab(const std::vector<std::string>& args, const temp_dir& dir) {
     std::string err_file = dir.file("stderr.txt");
-    int status =
-        std::system((std::string(IBLAB_BINARY) + " " + args + " > /dev/null 2> " + err_file).c_str());
+    std::vector<std::string> argv{IBLAB_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    int status = run_process({.argv = argv, .out = to_null(), .err = to_file(err_file)}).status;
     std::ifstream in(err_file);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     return {status, text};

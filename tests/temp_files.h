@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace iblab::testing {
 
@@ -17,11 +18,11 @@ struct temp_dir {
 };
 
 struct run_result {
-    int status;
+    int status;       // the exit code, or 128 + N when signal N ended it
     std::string err;  // what it printed on stderr
 };
 
-/// Runs `iblab ARGS` (stdout to /dev/null, stderr kept in dir/stderr.txt).
-run_result run_iblab(const std::string& args, const temp_dir& dir);
+/// Runs `iblab ARGS...` (stdout to /dev/null, stderr kept in dir/stderr.txt).
+run_result run_iblab(const std::vector<std::string>& args, const temp_dir& dir);
 
 }  // namespace iblab::testing

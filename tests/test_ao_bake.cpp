@@ -12,6 +12,7 @@
 
 #include "approx/ao_bake.h"
 #include "approx/approx_render.h"
+#include "core/process.h"
 #include "tests/test_scenes.h"
 
 namespace iblab {
@@ -140,16 +141,15 @@ namespace {
 // The Khronos glTF-Validator (npm package gltf-validator, installed by `make test-deps` into
 // tools/gltf_validator/node_modules) run by tools/validate_gltf.js; its report as JSON.
 nlohmann::json validate_gltf(const std::string& file, const std::string& report) {
-    std::string tools = std::string(IBLAB_SCENES) + "/../tools";
-    std::string command = "node " + tools + "/validate_gltf.js '" + file + "' > '" + report + "'";
-    int status = std::system(command.c_str());
-    EXPECT_EQ(status, 0) << command << ": is gltf-validator installed? (make test-deps)";
+    std::vector<std::string> argv = {"node", std::string(IBLAB_SCENES) + "/../tools/validate_gltf.js", file};
+    int status = run_process({.argv = argv, .out = to_file(report), .err = to_parent()}).status;
+    EXPECT_EQ(status, 0) << shell_command_line(argv) << ": is gltf-validator installed? (make test-deps)";
     std::ifstream in(report);
     return nlohmann::json::parse(in, nullptr, false);
 }
 
 TEST(ao_bake, outputs_pass_the_khronos_gltf_validator) {
-    if (std::system("command -v node > /dev/null 2>&1") != 0)
+    if (!program_available("node"))
         GTEST_SKIP() << "node is not installed (the Makefile's test-deps install nodejs and npm): the "
                         "Khronos glTF-Validator cannot run";
     namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "compare/ao_bounce_fit.h"
+#include "fit/ao_bounce_fit.h"
 #include "tests/temp_files.h"
 
 namespace iblab {
@@ -32,7 +32,7 @@ void expect_near(const gtao_coefficients& a, const gtao_coefficients& b, double 
     EXPECT_NEAR(a.c_0, b.c_0, tolerance);
 }
 
-TEST(AoBounceFit, RecoversKnownCoefficients) {
+TEST(ao_bounce_fit, recovers_known_coefficients) {
     // not the published ones, so that the fit has to move from its start
     const gtao_coefficients truth{1.7, -0.2, -4.1, 0.5, 2.4, 0.8};
     ao_bounce_fit_result r = fit_ao_bounce(samples_of(truth, {0.3f, 0.5f, 0.7f, 0.9f}));
@@ -44,7 +44,7 @@ TEST(AoBounceFit, RecoversKnownCoefficients) {
     EXPECT_EQ(r.samples, size_t(240));
 }
 
-TEST(AoBounceFit, PublishedCoefficientsHaveZeroErrorOnTheirOwnSamples) {
+TEST(ao_bounce_fit, published_coefficients_have_zero_error_on_their_own_samples) {
     ao_bounce_fit_result r = fit_ao_bounce(samples_of(gtao_published, {0.2f, 0.5f, 0.8f}));
     EXPECT_LT(r.rms_published, 1e-7);  // the targets are floats
     EXPECT_LT(r.max_published, 1e-6);
@@ -52,7 +52,7 @@ TEST(AoBounceFit, PublishedCoefficientsHaveZeroErrorOnTheirOwnSamples) {
     EXPECT_EQ(r.verdict.rfind("reproduced", 0), 0u) << r.verdict;
 }
 
-TEST(AoBounceFit, OneAlbedoFitsOnlyABCAtIt) {
+TEST(ao_bounce_fit, one_albedo_fits_only_abc_at_it) {
     const gtao_coefficients truth{1.7, -0.2, -4.1, 0.5, 2.4, 0.8};
     ao_bounce_fit_result r = fit_ao_bounce(samples_of(truth, {0.8f}));
     ASSERT_TRUE(r.rank_deficient);
@@ -66,13 +66,13 @@ TEST(AoBounceFit, OneAlbedoFitsOnlyABCAtIt) {
     EXPECT_LT(r.rms_fitted, 1e-6);
 }
 
-TEST(AoBounceFit, TooFewSamplesIsAnError) {
+TEST(ao_bounce_fit, too_few_samples_is_an_error) {
     EXPECT_THROW(fit_ao_bounce({{0.5f, 0.5f, 0.5f}}), std::runtime_error);
 }
 
 // The target is the AO' that makes albedo / pi * E * AO' the path radiance; dark or masked pixels
 // give no sample.
-TEST(AoBounceFit, SamplesAreTheRatioToTheUnoccludedDiffuse) {
+TEST(ao_bounce_fit, samples_are_the_ratio_to_the_unoccluded_diffuse) {
     const int w = 4, h = 2;
     image beauty(w, h, 3), ao(w, h, 1), irradiance(w, h, 3), albedo(w, h, 3);
     pixel_mask mask(size_t(w * h), 1);
@@ -105,16 +105,16 @@ TEST(AoBounceFit, SamplesAreTheRatioToTheUnoccludedDiffuse) {
 
 // The whole command on the default scene at a small size: finite coefficients, and the direct
 // integrator's render refused.
-TEST(AoBounceFit, FitsTheDefaultSceneFromTheCommandLine) {
+TEST(ao_bounce_fit, fits_the_default_scene_from_the_command_line) {
     testing::temp_dir dir;
-    const std::string scene = std::string(IBLAB_SCENES) + "/default.json", size = " --width 80 --height 60";
-    auto rendered = testing::run_iblab(
-        "render " + scene + size +
-            " --spp 16 -q --aov ao,irradiance,visible_irradiance,albedo,material_id -o " + dir.file("gt.exr"),
-        dir);
+    const std::string scene = std::string(IBLAB_SCENES) + "/default.json";
+    auto rendered =
+        testing::run_iblab({"render", scene, "--width", "80", "--height", "60", "--spp", "16", "-q", "--aov",
+                            "ao,irradiance,visible_irradiance,albedo,material_id", "-o", dir.file("gt.exr")},
+                           dir);
     ASSERT_EQ(rendered.status, 0) << rendered.err;
-    auto fitted = testing::run_iblab("fit ao-bounce " + scene + size + " --reference " + dir.file("gt.exr") +
-                                         " -o " + dir.file("fit.json"),
+    auto fitted = testing::run_iblab({"fit", "ao-bounce", scene, "--width", "80", "--height", "60",
+                                      "--reference", dir.file("gt.exr"), "-o", dir.file("fit.json")},
                                      dir);
     ASSERT_EQ(fitted.status, 0) << fitted.err;
     std::ifstream in(dir.file("fit.json"));
@@ -128,14 +128,13 @@ TEST(AoBounceFit, FitsTheDefaultSceneFromTheCommandLine) {
     ASSERT_TRUE(fit["interreflection_only"].is_object());  // the reference has visible_irradiance
     EXPECT_TRUE(std::isfinite(fit["interreflection_only"]["rms_fitted"].get<double>()));
 
-    auto direct =
-        testing::run_iblab("render " + scene + size +
-                               " --spp 4 -q --integrator direct --aov ao,irradiance,albedo,material_id -o " +
-                               dir.file("direct.exr"),
-                           dir);
+    auto direct = testing::run_iblab(
+        {"render", scene, "--width", "80", "--height", "60", "--spp", "4", "-q", "--integrator", "direct",
+         "--aov", "ao,irradiance,albedo,material_id", "-o", dir.file("direct.exr")},
+        dir);
     ASSERT_EQ(direct.status, 0) << direct.err;
-    auto refused = testing::run_iblab("fit ao-bounce " + scene + size + " --reference " +
-                                          dir.file("direct.exr") + " -o " + dir.file("fit2.json"),
+    auto refused = testing::run_iblab({"fit", "ao-bounce", scene, "--width", "80", "--height", "60",
+                                       "--reference", dir.file("direct.exr"), "-o", dir.file("fit2.json")},
                                       dir);
     EXPECT_NE(refused.status, 0);
     EXPECT_NE(refused.err.find("direct integrator"), std::string::npos) << refused.err;

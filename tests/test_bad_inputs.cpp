@@ -3,7 +3,6 @@
 // and nothing written; the inputs that are accepted with a warning say so and render.
 #include <fmt/core.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -13,6 +12,7 @@
 #include <regex>
 #include <thread>
 
+#include "core/process.h"
 #include "tests/temp_files.h"
 
 namespace iblab {
@@ -26,27 +26,23 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
     return s;
 }
 
-std::string shell_quoted(const std::string& s) {
-    return "'" + replace_all(s, "'", "'\\''") + "'";
-}
-
 struct outcome {
-    std::string args;
-    int wait_status = 0;
+    std::string args;  // as a shell command line, for the messages
+    int status = 0;    // the exit code, or 128 + N when signal N ended it
     std::string err;
     std::string left;  // files the run left in its output folder
 };
 
-// Runs `iblab ARGS` with its outputs in `out` (made empty first) and its stderr kept.
-outcome run_case(const std::string& args, const fs::path& out) {
+// Runs `iblab ARGS...` with its outputs in `out` (made empty first) and its stderr kept.
+outcome run_case(const std::vector<std::string>& args, const fs::path& out) {
     fs::remove_all(out);
     fs::create_directories(out);
     fs::path err_file = out.parent_path() / (out.filename().string() + ".stderr");
     outcome o;
-    o.args = args;
-    o.wait_status = std::system(
-        (std::string(IBLAB_BINARY) + " " + args + " > /dev/null 2> " + shell_quoted(err_file.string()))
-            .c_str());
+    o.args = shell_command_line(args);
+    std::vector<std::string> argv{IBLAB_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    o.status = run_process({.argv = argv, .out = to_null(), .err = to_file(err_file.string())}).status;
     std::ifstream in(err_file);
     o.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     for (const auto& entry : fs::directory_iterator(out)) o.left += " " + entry.path().filename().string();
@@ -69,12 +65,11 @@ TEST(bad_inputs, every_case_of_the_corpus) {
         workers.emplace_back([&] {
             for (size_t i; (i = next++) < cases.size();) {
                 const fs::path out = dir.path / fmt::format("out{}", i);
-                std::string args = cases[i].at("command").get<std::string>();
+                std::vector<std::string> args = {cases[i].at("command").get<std::string>()};
                 for (const nlohmann::json& a : cases[i].at("args")) {
                     std::string arg = replace_all(a.get<std::string>(), "{bad}", bad.string());
                     arg = replace_all(arg, "{scenes}", IBLAB_SCENES);
-                    args += ' ';
-                    args += shell_quoted(replace_all(arg, "{out}", out.string()));
+                    args.push_back(replace_all(arg, "{out}", out.string()));
                 }
                 outcomes[i] = run_case(args, out);
             }
@@ -87,9 +82,8 @@ TEST(bad_inputs, every_case_of_the_corpus) {
         const outcome& r = outcomes[i];
         const std::string name = c.at("name"), status = c.at("status"), &args = r.args;
         SCOPED_TRACE(name);
-        // the shell reports a child killed by a signal as 128 + the signal
-        ASSERT_TRUE(WIFEXITED(r.wait_status)) << args;
-        int code = WEXITSTATUS(r.wait_status);
+        // a child killed by a signal: 128 + the signal
+        int code = r.status;
         EXPECT_LT(code, 128) << "crashed: " << args << "\n" << r.err;
         EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
         // under the sanitizer build (make test-sanitize) a report exits 1, like a refusal

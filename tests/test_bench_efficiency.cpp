@@ -9,7 +9,7 @@
 namespace iblab::bench {
 namespace {
 
-TEST(BenchEfficiency, EfficiencyIsTheInverseOfErrorTimesSeconds) {
+TEST(bench_efficiency, efficiency_is_the_inverse_of_error_times_seconds) {
     EXPECT_DOUBLE_EQ(efficiency(1e-3, 4.0), 250.0);
     // half the error in twice the time: equally efficient
     EXPECT_DOUBLE_EQ(efficiency(0.5e-3, 8.0), efficiency(1e-3, 4.0));
@@ -17,18 +17,18 @@ TEST(BenchEfficiency, EfficiencyIsTheInverseOfErrorTimesSeconds) {
     EXPECT_EQ(efficiency(-1e-5, 4.0), 0);
 }
 
-TEST(BenchEfficiency, SlopeOfIndependentSamplesIsMinusOne) {
+TEST(bench_efficiency, slope_of_independent_samples_is_minus_one) {
     EXPECT_NEAR(log_log_slope(64, 4e-3, 256, 1e-3), -1.0, 1e-12);
     EXPECT_NEAR(log_log_slope(64, 3.0e-3, 256, 4.4e-4), std::log(4.4e-4 / 3.0e-3) / std::log(4.0), 1e-12);
     EXPECT_NEAR(log_log_slope(64, 1.0, 256, 1.0 / 16), -2.0, 1e-12);
 }
 
-TEST(BenchEfficiency, SecondsPerSampleLeaveTheSetupOut) {
+TEST(bench_efficiency, seconds_per_sample_leave_the_setup_out) {
     // 0.5 s of setup, 0.01 s a sample
     EXPECT_NEAR(seconds_per_sample(64, 0.5 + 0.64, 256, 0.5 + 2.56), 0.01, 1e-12);
 }
 
-TEST(BenchEfficiency, MedianOfOddAndEvenCounts) {
+TEST(bench_efficiency, median_of_odd_and_even_counts) {
     EXPECT_EQ(median({3, 1, 2}), 2);
     EXPECT_EQ(median({4, 1, 3, 2}), 2.5);
     EXPECT_EQ(median({}), 0);
@@ -54,7 +54,7 @@ four noisy_pairs(int n, float sigma_a, float sigma_b, float bias, unsigned seed)
     return f;
 }
 
-TEST(BenchEfficiency, EqualImagesUnderNoiseAgree) {
+TEST(bench_efficiency, equal_images_under_noise_agree) {
     four f = noisy_pairs(20000, 0.05f, 0.1f, 0, 1);
     agreement g = references_agree(f.a1, f.a2, f.b1, f.b2, f.mask);
     EXPECT_EQ(g.pixels, 20000u);
@@ -64,7 +64,7 @@ TEST(BenchEfficiency, EqualImagesUnderNoiseAgree) {
     EXPECT_NEAR(g.noise, (0.05 * 0.05 + 0.1 * 0.1) / 2 / (1.21 * 1.21 + 0.01), 0.2 * g.noise);
 }
 
-TEST(BenchEfficiency, AnOffsetAboveTheNoiseIsFoundAndMeasured) {
+TEST(bench_efficiency, an_offset_above_the_noise_is_found_and_measured) {
     four f = noisy_pairs(20000, 0.05f, 0.1f, 0.02f, 2);
     agreement g = references_agree(f.a1, f.a2, f.b1, f.b2, f.mask);
     EXPECT_FALSE(g.within_noise());
@@ -79,7 +79,7 @@ TEST(BenchEfficiency, AnOffsetAboveTheNoiseIsFoundAndMeasured) {
     EXPECT_GT(g.measured, 5 * expected);
 }
 
-TEST(BenchEfficiency, OnlyTheMaskCounts) {
+TEST(bench_efficiency, only_the_mask_counts) {
     four f = noisy_pairs(1000, 0.05f, 0.05f, 0, 3);
     for (size_t p = 0; p < 500; ++p) {
         f.mask[p] = 0;

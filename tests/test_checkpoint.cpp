@@ -2,11 +2,9 @@
 // SIGKILL or SIGINT and resumed, and sample ranges rendered apart and merged, all equal the
 // plain render (bit for bit where the sums add in the same order, within float rounding where
 // merging regroups them); parts that do not belong together are refused, named.
-#include <fcntl.h>
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -16,8 +14,9 @@
 #include <random>
 #include <thread>
 
-#include "renderer/error.h"
-#include "renderer/image.h"
+#include "core/error.h"
+#include "core/image.h"
+#include "core/process.h"
 #include "renderer/merge_command.h"
 #include "renderer/render_command.h"
 #include "tests/temp_files.h"
@@ -191,7 +190,7 @@ TEST(checkpoint, merge_refuses_parts_that_do_not_belong_together) {
 // ---- the real binary: SIGKILL and SIGINT at random moments, then --resume ----
 
 std::vector<std::string> render_args(const std::string& output) {
-    std::vector<std::string> args = {IBLAB_BINARY, "render", std::string(IBLAB_SCENES) + "/default.json"};
+    std::vector<std::string> args = {"render", std::string(IBLAB_SCENES) + "/default.json"};
     for (const char* a : {"--width", "48", "--height", "32", "--spp", "300", "--seed", "5", "--threads", "2",
                           "--aov", "albedo,variance,mesh_id", "-q", "-o"})
         args.push_back(a);
@@ -199,31 +198,11 @@ std::vector<std::string> render_args(const std::string& output) {
     return args;
 }
 
-pid_t start(std::vector<std::string> args, const std::string& err = "/dev/null") {
-    pid_t pid = fork();
-    if (pid == 0) {
-        std::vector<char*> argv;
-        for (std::string& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        int devnull = open("/dev/null", O_WRONLY),
-            errors = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        dup2(devnull, 1);
-        dup2(errors, 2);
-        execv(argv[0], argv.data());
-        _exit(127);
-    }
-    return pid;
-}
-
-std::string joined(const std::vector<std::string>& args) {
-    std::string s;
-    for (size_t i = 1; i < args.size(); ++i) {
-        if (i > 1) s += ' ';
-        s += '\'';
-        s += args[i];
-        s += '\'';
-    }
-    return s;
+// `iblab ARGS...` started, its stderr into `err`
+pid_t start(const std::vector<std::string>& args, const output_to& err = to_null()) {
+    std::vector<std::string> argv{IBLAB_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return start_process({.argv = argv, .out = to_null(), .err = err});
 }
 
 void expect_same_files(const std::string& a, const std::string& b) {
@@ -237,8 +216,7 @@ void expect_same_files(const std::string& a, const std::string& b) {
 bool wait_for(const std::string& file, pid_t pid) {
     for (int i = 0; i < 3000; ++i) {
         if (fs::exists(file)) return true;
-        int status;
-        if (waitpid(pid, &status, WNOHANG) == pid) return false;
+        if (exit_status_if_ended(pid)) return false;
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     return false;
@@ -249,7 +227,7 @@ void expect_resumed_equals_plain(const std::string& out, const std::string& ck, 
     std::vector<std::string> resume = render_args(out);
     resume.push_back("--resume");
     resume.push_back(ck);
-    testing::run_result r = testing::run_iblab(joined(resume), dir);
+    testing::run_result r = testing::run_iblab(resume, dir);
     ASSERT_EQ(r.status, 0) << r.err;
     expect_same_files(out, dir.file("plain.exr"));
 }
@@ -257,7 +235,7 @@ void expect_resumed_equals_plain(const std::string& out, const std::string& ck, 
 TEST(checkpoint, killed_at_random_moments_and_resumed_is_bit_identical) {
     temp_dir dir;
     std::vector<std::string> plain = render_args(dir.file("plain.exr"));
-    ASSERT_EQ(testing::run_iblab(joined(plain), dir).status, 0);
+    ASSERT_EQ(testing::run_iblab(plain, dir).status, 0);
     std::mt19937 rng{uint32_t(getpid())};
     for (int trial = 0; trial < 2; ++trial) {
         std::string ck = dir.file(fmt::format("ck{}", trial)), out = dir.file(fmt::format("k{}.exr", trial));
@@ -268,11 +246,10 @@ TEST(checkpoint, killed_at_random_moments_and_resumed_is_bit_identical) {
         ASSERT_TRUE(wait_for(ck, pid)) << "no checkpoint appeared";
         std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 400));
         kill(pid, SIGKILL);
-        int status;
-        waitpid(pid, &status, 0);
+        int status = wait_for_exit(pid);
         // killed before its outputs were renamed into place: no image; killed later (between the
         // rename and its exit): the whole image, never a partial one
-        if (WIFSIGNALED(status) && fs::exists(out)) expect_same_files(out, dir.file("plain.exr"));
+        if (status == 128 + SIGKILL && fs::exists(out)) expect_same_files(out, dir.file("plain.exr"));
         expect_resumed_equals_plain(out, ck, dir);
     }
 }
@@ -280,18 +257,15 @@ TEST(checkpoint, killed_at_random_moments_and_resumed_is_bit_identical) {
 TEST(checkpoint, sigint_writes_the_image_and_the_checkpoint_and_exits_0) {
     temp_dir dir;
     std::vector<std::string> plain = render_args(dir.file("plain.exr"));
-    ASSERT_EQ(testing::run_iblab(joined(plain), dir).status, 0);
+    ASSERT_EQ(testing::run_iblab(plain, dir).status, 0);
     std::string ck = dir.file("ck"), out = dir.file("int.exr");
     std::vector<std::string> args = render_args(out);
     for (const char* a : {"--checkpoint-every", "0", "--checkpoint"}) args.push_back(a);
     args.push_back(ck);
-    pid_t pid = start(args, dir.file("int.err"));
+    pid_t pid = start(args, to_file(dir.file("int.err")));
     ASSERT_TRUE(wait_for(ck, pid));
     kill(pid, SIGINT);
-    int status;
-    waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 0);
+    EXPECT_EQ(wait_for_exit(pid), 0);  // exited, with 0
     EXPECT_TRUE(fs::exists(out));
     std::ifstream said(dir.file("int.err"));
     std::string line((std::istreambuf_iterator<char>(said)), std::istreambuf_iterator<char>());
@@ -313,7 +287,7 @@ TEST(checkpoint, sigint_writes_the_image_and_the_checkpoint_and_exits_0) {
     other[size_t(std::find(other.begin(), other.end(), "--seed") - other.begin()) + 1] = "6";
     other.push_back("--resume");
     other.push_back(ck);
-    r = testing::run_iblab(joined(other), dir);
+    r = testing::run_iblab(other, dir);
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.err.find("'seed' differs"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir.file("other.exr")));

@@ -8,7 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/noise_floor.h"
-#include "renderer/image.h"
+#include "core/image.h"
+#include "core/process.h"
 #include "renderer/render.h"
 #include "renderer/rng.h"
 #include "tests/temp_files.h"
@@ -111,14 +112,17 @@ TEST(noise_floor, tells_two_percent_off_from_too_noisy_to_say) {
 struct compare_files {
     temp_dir dir;
     compare_files() {
-        std::string scene = std::string(IBLAB_SCENES) + "/default.json --width 64 --height 48 ";
+        std::string scene = std::string(IBLAB_SCENES) + "/default.json";
         for (auto [seed, name] : {std::pair{0, "a"}, std::pair{1, "b"}})
-            EXPECT_EQ(run_iblab(fmt::format("render {} -q --spp 4 --seed {} --aov mesh_id,material_id -o {}",
-                                            scene, seed, dir.file(std::string(name) + ".exr")),
+            EXPECT_EQ(run_iblab({"render", scene, "--width", "64", "--height", "48", "-q", "--spp", "4",
+                                 "--seed", std::to_string(seed), "--aov", "mesh_id,material_id", "-o",
+                                 dir.file(std::string(name) + ".exr")},
                                 dir)
                           .status,
                       0);
-        run_result r = run_iblab("approx " + scene + "--ao none -o " + dir.file("approx.exr"), dir);
+        run_result r = run_iblab({"approx", scene, "--width", "64", "--height", "48", "--ao", "none", "-o",
+                                  dir.file("approx.exr")},
+                                 dir);
         EXPECT_EQ(r.status, 0) << r.err;
     }
 };
@@ -126,10 +130,9 @@ struct compare_files {
 TEST(compare_command, report_map_masks_and_noise_floor) {
     compare_files f;
     auto path = [&](const char* name) { return f.dir.file(name); };
-    run_result r =
-        run_iblab(fmt::format("compare {} {} --ref-b {} -o {} --map {}", path("approx.exr"), path("a.exr"),
-                              path("b.exr"), path("out/report.json"), path("out/err.png")),
-                  f.dir);
+    run_result r = run_iblab({"compare", path("approx.exr"), path("a.exr"), "--ref-b", path("b.exr"), "-o",
+                              path("out/report.json"), "--map", path("out/err.png")},
+                             f.dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(fs::exists(path("out/err.png")));
     std::ifstream in(path("out/report.json"));
@@ -143,9 +146,9 @@ TEST(compare_command, report_map_masks_and_noise_floor) {
         EXPECT_TRUE(j["metrics"]["overall"].contains(key) && j["metrics"]["G"].contains(key)) << key;
     EXPECT_GT(j["metrics"]["flip"]["mean"].get<double>(), 0);
     // one material by name, from the reference's .json
-    r = run_iblab(fmt::format("compare {} {} --mask material:glass -o {}", path("approx.exr"), path("a.exr"),
-                              path("glass.json")),
-                  f.dir);
+    r = run_iblab(
+        {"compare", path("approx.exr"), path("a.exr"), "--mask", "material:glass", "-o", path("glass.json")},
+        f.dir);
     ASSERT_EQ(r.status, 0) << r.err;
     std::ifstream glass_in(path("glass.json"));
     nlohmann::json glass = nlohmann::json::parse(glass_in);
@@ -156,32 +159,33 @@ TEST(compare_command, report_map_masks_and_noise_floor) {
 
 TEST(compare_command, bad_input_is_one_line_and_no_output) {
     compare_files f;
-    auto fails = [&](const std::string& args, const std::string& names) {
-        run_result r = run_iblab("compare " + args + " -o " + f.dir.file("out/report.json"), f.dir);
-        EXPECT_NE(r.status, 0) << args;
+    auto fails = [&](std::vector<std::string> args, const std::string& names) {
+        args.insert(args.begin(), "compare");
+        args.insert(args.end(), {"-o", f.dir.file("out/report.json")});
+        run_result r = run_iblab(args, f.dir);
+        EXPECT_NE(r.status, 0) << shell_command_line(args);
         EXPECT_NE(r.err.find("iblab: error: "), std::string::npos) << r.err;
         EXPECT_NE(r.err.find(names), std::string::npos) << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        EXPECT_FALSE(fs::exists(f.dir.file("out"))) << args;
+        EXPECT_FALSE(fs::exists(f.dir.file("out"))) << shell_command_line(args);
     };
     // another size
-    ASSERT_EQ(run_iblab("render " + std::string(IBLAB_SCENES) +
-                            "/default.json --width 32 --height 24 --spp 1 -q -o " + f.dir.file("small.exr"),
+    ASSERT_EQ(run_iblab({"render", std::string(IBLAB_SCENES) + "/default.json", "--width", "32", "--height",
+                         "24", "--spp", "1", "-q", "-o", f.dir.file("small.exr")},
                         f.dir)
                   .status,
               0);
-    fails(f.dir.file("small.exr") + " " + f.dir.file("a.exr"), f.dir.file("small.exr") + ": is 32x24");
-    fails(f.dir.file("approx.exr") + " " + f.dir.file("missing.exr"), f.dir.file("missing.exr"));
-    fails(f.dir.file("approx.exr") + " " + f.dir.file("a.exr") + " --mask material:marble",
-          "no material named");
+    fails({f.dir.file("small.exr"), f.dir.file("a.exr")}, f.dir.file("small.exr") + ": is 32x24");
+    fails({f.dir.file("approx.exr"), f.dir.file("missing.exr")}, f.dir.file("missing.exr"));
+    fails({f.dir.file("approx.exr"), f.dir.file("a.exr"), "--mask", "material:marble"}, "no material named");
     // a NaN in the test image
     image nan = read_image(f.dir.file("approx.exr"));
     nan.at(5, 7, 2) = NAN;
     write_exr(f.dir.file("nan.exr"), {{"", &nan}});
-    fails(f.dir.file("nan.exr") + " " + f.dir.file("a.exr"),
+    fails({f.dir.file("nan.exr"), f.dir.file("a.exr")},
           f.dir.file("nan.exr") + ": pixel (5, 7) channel B is NaN");
     // the approximation has no id layers to mask by
-    fails(f.dir.file("a.exr") + " " + f.dir.file("approx.exr") + " --mask mesh:0", "has no mesh_id layer");
+    fails({f.dir.file("a.exr"), f.dir.file("approx.exr"), "--mask", "mesh:0"}, "has no mesh_id layer");
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // cpu_model: the name a hypervisor leaves, with the numbers and the extension that tell CPUs apart.
 #include <gtest/gtest.h>
 
-#include "renderer/cpu_model.h"
+#include "core/cpu_model.h"
 
 namespace iblab {
 namespace {

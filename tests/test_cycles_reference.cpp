@@ -27,7 +27,7 @@
 
 #include "bench/cycles_reference.h"
 #include "bench/efficiency.h"
-#include "renderer/image.h"
+#include "core/image.h"
 #include "tests/temp_files.h"
 
 namespace iblab {
@@ -80,18 +80,19 @@ both_renders render_both(const temp_dir& dir, const std::string& card, int spp) 
     both_renders out;
     for (int seed : {1, 2}) {
         std::string file = dir.file(fmt::format("iblab{}.exr", seed));
-        testing::run_result r = testing::run_iblab(
-            fmt::format("render {} --spp {} --seed {} --integrator direct -q -o {}", card, spp, seed, file),
-            dir);
+        testing::run_result r =
+            testing::run_iblab({"render", card, "--spp", std::to_string(spp), "--seed", std::to_string(seed),
+                                "--integrator", "direct", "-q", "-o", file},
+                               dir);
         EXPECT_EQ(r.status, 0) << r.err;
         out.iblab_err += r.err;
         if (std::optional<image> i = read_layer(file, "")) out.iblab.push_back(std::move(*i));
         file = dir.file(fmt::format("cycles{}.exr", seed));
-        std::string command = bench::cycles_reference_command(
+        int status = bench::run_cycles_reference(
             bench::find_blender(), card,
-            fmt::format("--spp {} --seed {} --direct -o {}", spp, seed, bench::shell_quoted(file)),
+            {"--spp", std::to_string(spp), "--seed", std::to_string(seed), "--direct", "-o", file},
             dir.file("cycles.log"));
-        EXPECT_EQ(std::system(command.c_str()), 0) << "Blender failed: see " << dir.file("cycles.log");
+        EXPECT_EQ(status, 0) << "Blender failed: see " << dir.file("cycles.log");
         if (std::optional<image> i = read_layer(file, "")) out.cycles.push_back(std::move(*i));
     }
     return out;

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "renderer/env_sampling.h"
-#include "renderer/envmap.h"
 #include "renderer/rng.h"
+#include "scene/envmap.h"
 #include "tests/chi2.h"
 
 namespace iblab {

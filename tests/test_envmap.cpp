@@ -10,13 +10,13 @@
 #include <numbers>
 #include <string>
 
+#include "core/error.h"
+#include "core/image.h"
 #include "renderer/bvh.h"
-#include "renderer/camera.h"
-#include "renderer/envmap.h"
-#include "renderer/error.h"
-#include "renderer/image.h"
 #include "renderer/render.h"
 #include "renderer/rng.h"
+#include "scene/camera.h"
+#include "scene/envmap.h"
 #include "tests/temp_files.h"
 #include "tests/test_scenes.h"
 

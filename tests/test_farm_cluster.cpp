@@ -10,14 +10,14 @@
 #include <fstream>
 #include <thread>
 
+#include "core/error.h"
+#include "core/image.h"
+#include "core/process.h"
 #include "farm/completion.h"
 #include "farm/local_engine.h"
 #include "farm/plan.h"
-#include "farm/process.h"
 #include "farm/slurm_engine.h"
 #include "farm/status.h"
-#include "renderer/error.h"
-#include "renderer/image.h"
 #include "tests/slurm_cluster.h"
 #include "tests/temp_files.h"
 
@@ -67,10 +67,15 @@ farm_plan make_test_plan(const std::vector<std::string>& cards, const std::strin
     return read_plan(dir);
 }
 
+// runs argv to its end, its stdout kept
+process_result captured(const std::vector<std::string>& argv) {
+    return run_process({.argv = argv, .out = to_pipe(), .err = to_parent()});
+}
+
 // what the iblab under test cannot do yet ("" if it has render --sample-range and merge)
 std::string missing_merge() {
-    captured_run help = run_captured({IBLAB_BINARY, "--help"}),
-                 render = run_captured({IBLAB_BINARY, "render", "--help"});
+    process_result help = captured({IBLAB_BINARY, "--help"}),
+                   render = captured({IBLAB_BINARY, "render", "--help"});
     bool ready = help.out.find("  merge ") != std::string::npos &&
                  render.out.find("--sample-range") != std::string::npos;
     return ready ? "" : "this iblab has no `merge` and `render --sample-range` yet (issue 11)";
@@ -93,7 +98,7 @@ std::string single_render(const farm_plan& plan, const farm_scene& s, const farm
                                      "-o",
                                      out};
     fs::create_directories(fs::path(out).parent_path());
-    EXPECT_EQ(run_captured(argv).status, 0) << out;
+    EXPECT_EQ(captured(argv).status, 0) << out;
     return out;
 }
 
@@ -134,10 +139,10 @@ void expect_all_merged_and_equal(const farm_plan& plan, const temp_dir& dir) {
 }
 
 std::map<std::string, std::string> queue_now() {
-    return parse_squeue(run_captured({"squeue", "--array", "--noheader", "--format=%i|%T|%r"}).out);
+    return parse_squeue(captured({"squeue", "--array", "--noheader", "--format=%i|%T|%r"}).out);
 }
 
-TEST(FarmEndToEnd, LocalEngineMergesEqualOneRender) {
+TEST(farm_end_to_end, local_engine_merges_equal_one_render) {
     if (std::string why = missing_merge(); !why.empty()) GTEST_SKIP() << why;
     temp_dir dir;
     farm_plan plan = make_test_plan(write_cards(dir), dir.file("refs"));
@@ -151,7 +156,7 @@ TEST(FarmEndToEnd, LocalEngineMergesEqualOneRender) {
     EXPECT_EQ(run_local(plan, o).shards_run, 0);
 }
 
-TEST(FarmEndToEnd, SlurmClusterMergesEqualOneRenderAndARequeuedShardRecovers) {
+TEST(farm_end_to_end, slurm_cluster_merges_equal_one_render_and_a_requeued_shard_recovers) {
     if (std::string why = testing::slurm_cluster::missing_requirements(); !why.empty()) GTEST_SKIP() << why;
     if (std::string why = missing_merge(); !why.empty()) GTEST_SKIP() << why;
     temp_dir dir;
@@ -189,7 +194,7 @@ TEST(FarmEndToEnd, SlurmClusterMergesEqualOneRenderAndARequeuedShardRecovers) {
     EXPECT_EQ(during.slurm, "squeue");
     int victim_task = std::stoi(victim.substr(victim.find('_') + 1));
     EXPECT_EQ(during.scenes[0].halves[0].shards[size_t(victim_task)], task_state::running);
-    captured_run requeue = run_captured({"scontrol", "requeue", victim});
+    process_result requeue = captured({"scontrol", "requeue", victim});
     ASSERT_EQ(requeue.status, 0) << "scontrol requeue " << victim;
 
     // everything leaves the queue

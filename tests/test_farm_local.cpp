@@ -6,13 +6,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/error.h"
 #include "farm/completion.h"
 #include "farm/farm_command.h"
 #include "farm/local_engine.h"
 #include "farm/plan.h"
 #include "farm/references.h"
 #include "farm/status.h"
-#include "renderer/error.h"
 #include "tests/temp_files.h"
 
 namespace fs = std::filesystem;
@@ -91,7 +91,7 @@ struct fake_farm {
     }
 };
 
-TEST(FarmLocal, RunsEveryShardThenEachMergeAndResumes) {
+TEST(farm_local, runs_every_shard_then_each_merge_and_resumes) {
     fake_farm f;
     farm_plan plan = f.plan({f.card("a.json"), f.card("b.json")}, 8, 3);
     local_run_options o;
@@ -135,7 +135,7 @@ TEST(FarmLocal, RunsEveryShardThenEachMergeAndResumes) {
     EXPECT_EQ(r.merges_skipped, 2);
 }
 
-TEST(FarmLocal, RetriesAFailedShardOnceThenReportsItsLog) {
+TEST(farm_local, retries_a_failed_shard_once_then_reports_its_log) {
     fake_farm f;
     farm_plan plan =
         f.plan({f.card("flaky.json", "fails-once"), f.card("broken.json", "always-fails")}, 4, 2);
@@ -187,7 +187,7 @@ TEST(FarmLocal, RetriesAFailedShardOnceThenReportsItsLog) {
     EXPECT_EQ(farm_run_command(ro), 1);
 }
 
-TEST(FarmStatus, RunningAndNotStartedFromPidFilesAndLogs) {
+TEST(farm_status, running_and_not_started_from_pid_files_and_logs) {
     fake_farm f;
     farm_plan plan = f.plan({f.card("a.json")}, 4, 2);
     const farm_half& h = plan.scenes[0].halves[0];
@@ -203,7 +203,7 @@ TEST(FarmStatus, RunningAndNotStartedFromPidFilesAndLogs) {
     EXPECT_EQ(s.scenes[0].halves[1].merge, task_state::not_started);
 }
 
-TEST(FarmReferences, BothHalvesOnceMergedOtherwiseWhyNot) {
+TEST(farm_references, both_halves_once_merged_otherwise_why_not) {
     fake_farm f;
     std::string card = f.card("a.json");
     farm_plan plan = f.plan({card, f.card("b.json")}, 4, 2);

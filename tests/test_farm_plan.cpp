@@ -5,10 +5,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/error.h"
+#include "core/process.h"
 #include "farm/plan.h"
 #include "farm/slurm_engine.h"
 #include "farm/status.h"
-#include "renderer/error.h"
 #include "tests/temp_files.h"
 
 namespace iblab {
@@ -33,7 +34,7 @@ plan_options one_card_plan(const temp_dir& dir, int spp, int shards) {
     return o;
 }
 
-TEST(FarmPlan, ShardRangesCoverTheStreamOnceInOrder) {
+TEST(farm_plan, shard_ranges_cover_the_stream_once_in_order) {
     for (int n : {1, 7, 64, 1000, 16384})
         for (int k = 1; k <= std::min(n, 17); ++k) {
             int next = 0;
@@ -48,7 +49,7 @@ TEST(FarmPlan, ShardRangesCoverTheStreamOnceInOrder) {
         }
 }
 
-TEST(FarmPlan, EveryShardCommandAndMerge) {
+TEST(farm_plan, every_shard_command_and_merge) {
     temp_dir dir;
     plan_options o;
     o.cards = {write_card(dir, "a.json"), write_card(dir, "b.json")};
@@ -90,7 +91,7 @@ TEST(FarmPlan, EveryShardCommandAndMerge) {
     EXPECT_NE(a.halves[0].output, a.halves[1].output);
 }
 
-TEST(FarmPlan, SameStemsGetDistinctNames) {
+TEST(farm_plan, same_stems_get_distinct_names) {
     temp_dir dir;
     std::filesystem::create_directories(dir.path / "x");
     plan_options o;
@@ -104,7 +105,7 @@ TEST(FarmPlan, SameStemsGetDistinctNames) {
     EXPECT_EQ(plan.scenes[1].name, "s_c-2");
 }
 
-TEST(FarmPlan, BadOptionsAreRefusedByName) {
+TEST(farm_plan, bad_options_are_refused_by_name) {
     temp_dir dir;
     plan_options o = one_card_plan(dir, 4, 2);
     auto refused = [&](plan_options bad, const std::string& words) {
@@ -132,7 +133,7 @@ TEST(FarmPlan, BadOptionsAreRefusedByName) {
     refused(b, "--integrator");
 }
 
-TEST(FarmPlan, FileRoundTripAndBadFiles) {
+TEST(farm_plan, file_round_trip_and_bad_files) {
     temp_dir dir;
     plan_options o = one_card_plan(dir, 9, 4);
     farm_plan_command(o);
@@ -155,7 +156,7 @@ TEST(FarmPlan, FileRoundTripAndBadFiles) {
     EXPECT_THROW(read_plan(dir.file("nothing")), error);
 }
 
-TEST(FarmSlurm, ArrayListsAndScripts) {
+TEST(farm_slurm, array_lists_and_scripts) {
     EXPECT_EQ(slurm_array_list({0, 1, 2, 3}), "0-3");
     EXPECT_EQ(slurm_array_list({5, 0, 2, 3, 7, 6}), "0,2-3,5-7");
     EXPECT_EQ(slurm_array_list({4}), "4");
@@ -177,8 +178,10 @@ TEST(FarmSlurm, ArrayListsAndScripts) {
     // run task 1 of it by hand: it appends the shard's command output to the shard's log
     std::string path = dir.file("shards.sh");
     std::ofstream(path) << script;
-    std::string cmd = "SLURM_ARRAY_TASK_ID=1 SLURM_JOB_ID=7 SLURM_ARRAY_JOB_ID=6 bash " + path;
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    ASSERT_EQ(run_process({.argv = {"env", "SLURM_ARRAY_TASK_ID=1", "SLURM_JOB_ID=7", "SLURM_ARRAY_JOB_ID=6",
+                                    "bash", path}})
+                  .status,
+              0);
     std::ifstream log(half.shards[1].log);
     std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("render " + plan.scenes[0].card + " --spp 8 --seed 0 --sample-range 4:8"),
@@ -188,7 +191,7 @@ TEST(FarmSlurm, ArrayListsAndScripts) {
     EXPECT_NE(merge.find("'merge'"), std::string::npos);
 }
 
-TEST(FarmStatus, SqueueLines) {
+TEST(farm_status, squeue_lines) {
     auto q = parse_squeue(
         "12_0|RUNNING|None\n12_3|PENDING|Resources\n13|PENDING|Dependency\n"
         "14|PENDING|DependencyNeverSatisfied\n");

@@ -9,7 +9,7 @@
 #include <tuple>
 
 #include "compare/flip.h"
-#include "renderer/error.h"
+#include "core/error.h"
 #include "renderer/rng.h"
 #include "tests/flip_oracle.h"
 
@@ -202,7 +202,7 @@ image plain_ldr_flip(const image& reference, const image& test, double pixels_pe
     return e;
 }
 
-TEST(FlipLdr, AnImageAgainstItselfIsExactlyZero) {
+TEST(flip_ldr, an_image_against_itself_is_exactly_zero) {
     image a = textured(96, 64, 1);
     image e = iblab::ldr_flip(a, a, ppd);
     ASSERT_EQ(e.width, 96);
@@ -210,14 +210,14 @@ TEST(FlipLdr, AnImageAgainstItselfIsExactlyZero) {
     for (float v : e.data) ASSERT_EQ(v, 0.0f);
 }
 
-TEST(FlipHdr, AnImageAgainstItselfIsExactlyZero) {
+TEST(flip_hdr, an_image_against_itself_is_exactly_zero) {
     image a = textured_hdr(96, 64, 2);
     iblab::flip_result r = iblab::hdr_flip(a, a);
     EXPECT_GE(r.exposures, 2);
     for (float v : r.error.data) ASSERT_EQ(v, 0.0f);
 }
 
-TEST(FlipLdr, ValuesAreInTheUnitInterval) {
+TEST(flip_ldr, values_are_in_the_unit_interval) {
     image a = textured(80, 60, 3), b = textured(80, 60, 4);
     for (int i = 0; i < 80 * 60 * 3; i += 7) b.data[size_t(i)] = noise(i, 0, 0, 5);
     image e = iblab::ldr_flip(a, b, ppd);
@@ -229,7 +229,7 @@ TEST(FlipLdr, ValuesAreInTheUnitInterval) {
     expect_unit_interval(iblab::ldr_flip(green, blue, ppd));
 }
 
-TEST(FlipHdr, ValuesAreInTheUnitInterval) {
+TEST(flip_hdr, values_are_in_the_unit_interval) {
     image a = textured_hdr(80, 60, 6), b = textured_hdr(80, 60, 7);
     b.at(40, 30, 0) = 1e30f;  // a firefly far beyond any tone mapper's range
     iblab::flip_result r = iblab::hdr_flip(a, b);
@@ -237,7 +237,7 @@ TEST(FlipHdr, ValuesAreInTheUnitInterval) {
     EXPECT_GT(*std::max_element(r.error.data.begin(), r.error.data.end()), 0.3f);
 }
 
-TEST(FlipLdr, FlatGreysMatchTheHandComputedColourError) {
+TEST(flip_ldr, flat_greys_match_the_hand_computed_colour_error) {
     // sRGB 0.5 = linear 0.214041, L* = 53.3890; HyAB^0.7 = 16.191 < pc cmax = 16.511:
     // 0.95 / 16.511 * 16.191 = 0.931485
     EXPECT_NEAR(flat_grey_flip(linear_from_srgb(0.5), 0), 0.931485, 1e-6);
@@ -251,7 +251,7 @@ TEST(FlipLdr, FlatGreysMatchTheHandComputedColourError) {
     expect_every_pixel_near(iblab::ldr_flip(flat(24, 16, 0.5f), flat(24, 16, 0.6f), ppd), 0.285010, 2e-5);
 }
 
-TEST(FlipHdr, FlatGreyAgainstBlackMatchesTheHandComputation) {
+TEST(flip_hdr, flat_grey_against_black_matches_the_hand_computation) {
     // ACES with 0.6 pre-exposure reaches 0.85 at x = 2.118872 (positive root of
     // 0.160020 x^2 - 0.282900 x - 0.119 = 0). A flat 0.3 has L_max = L_median = 0.3, so
     // c_start = c_stop = log2(2.118872 / 0.3) = 2.820262 and two (equal) exposures.
@@ -264,7 +264,7 @@ TEST(FlipHdr, FlatGreyAgainstBlackMatchesTheHandComputation) {
     expect_every_pixel_near(r.error, 0.965187, 2e-5);
 }
 
-TEST(FlipHdr, ExposureRangeFromMaximumAndMedianOfTheReference) {
+TEST(flip_hdr, exposure_range_from_maximum_and_median_of_the_reference) {
     // 250 pixels at 0.5, three at 20, three black: L_max = 20, L_median = 0.5 (the mean, 0.72,
     // would give another stop exposure)
     image ref = flat(16, 16, 0.5f);
@@ -290,7 +290,7 @@ TEST(FlipHdr, ExposureRangeFromMaximumAndMedianOfTheReference) {
     EXPECT_EQ(r.exposures, 5);  // ceil(4.08)
 }
 
-TEST(FlipHdr, MostlyBlackAndBlackReferencesGiveFiniteExposures) {
+TEST(flip_hdr, mostly_black_and_black_references_give_finite_exposures) {
     // 200 black pixels, 56 at 2: the median of the lit pixels (2) stands in for the median (0)
     image ref = flat(16, 16, 0);
     for (int p = 0; p < 56; ++p)
@@ -307,7 +307,7 @@ TEST(FlipHdr, MostlyBlackAndBlackReferencesGiveFiniteExposures) {
     EXPECT_NEAR(mean(r.error), flat_grey_flip(0.673290, 0), 2e-5);  // black against t(1) = 0.673290
 }
 
-TEST(FlipLdr, IsSymmetricInReferenceAndTest) {
+TEST(flip_ldr, is_symmetric_in_reference_and_test) {
     image a = textured(72, 48, 8), b = textured(72, 48, 9);
     for (int y = 10; y < 20; ++y)
         for (int x = 30; x < 50; ++x) b.at(x, y, 1) = 1;  // an edge only b has
@@ -316,7 +316,7 @@ TEST(FlipLdr, IsSymmetricInReferenceAndTest) {
     for (size_t i = 0; i < ab.data.size(); ++i) ASSERT_EQ(ab.data[i], ba.data[i]) << i;
 }
 
-TEST(FlipHdr, IsAsymmetricOnlyThroughTheReferenceExposureRange) {
+TEST(flip_hdr, is_asymmetric_only_through_the_reference_exposure_range) {
     // Flat 0.25 against flat 1: with 0.25 as the reference it tone maps to 0.85 and 1 to t(4 x) =
     // 0.986072; the other way round 1 maps to 0.85 and 0.25 to t(x / 4) = 0.459146.
     image a = flat(16, 16, 0.25f), b = flat(16, 16, 1);
@@ -347,7 +347,7 @@ void expect_increasing(const std::function<double(float)>& mean_error) {
     }
 }
 
-TEST(FlipLdr, ALargerPerturbationGivesALargerMeanError) {
+TEST(flip_ldr, a_larger_perturbation_gives_a_larger_mean_error) {
     image ref = textured(64, 48, 12);
     expect_increasing([&](float amplitude) {
         image test = ref;
@@ -358,7 +358,7 @@ TEST(FlipLdr, ALargerPerturbationGivesALargerMeanError) {
     });
 }
 
-TEST(FlipHdr, ALargerPerturbationGivesALargerMeanError) {
+TEST(flip_hdr, a_larger_perturbation_gives_a_larger_mean_error) {
     image ref = textured_hdr(64, 48, 14);
     expect_increasing([&](float amplitude) {
         image test = ref;
@@ -390,7 +390,7 @@ void expect_localised(const image& e, float min_at_spot) {
     EXPECT_LT(mean(e), 0.02);
 }
 
-TEST(FlipLdr, ASmallBrightSpotErrorIsLocalised) {
+TEST(flip_ldr, a_small_bright_spot_error_is_localised) {
     image ref = flat(64, 64, 0.2f), test = ref;
     for (int y = 31; y <= 32; ++y)
         for (int x = 31; x <= 32; ++x)
@@ -398,7 +398,7 @@ TEST(FlipLdr, ASmallBrightSpotErrorIsLocalised) {
     expect_localised(iblab::ldr_flip(ref, test, ppd), 0.5f);
 }
 
-TEST(FlipHdr, AFireflyErrorIsLocalised) {
+TEST(flip_hdr, a_firefly_error_is_localised) {
     image ref = flat(64, 64, 0.2f), test = ref;
     for (int y = 31; y <= 32; ++y)
         for (int x = 31; x <= 32; ++x)
@@ -406,7 +406,7 @@ TEST(FlipHdr, AFireflyErrorIsLocalised) {
     expect_localised(iblab::hdr_flip(ref, test).error, 0.1f);
 }
 
-TEST(FlipLdr, SeparableFiltersMatchThePlain2dKernels) {
+TEST(flip_ldr, separable_filters_match_the_plain_2d_kernels) {
     // textured images with edges, points and colour; and saturated red / blue stripes, whose
     // filtered colours leave the RGB cube (the clamp matters there)
     image a = textured(40, 30, 16), b = textured(40, 30, 17);
@@ -427,7 +427,7 @@ TEST(FlipLdr, SeparableFiltersMatchThePlain2dKernels) {
     }
 }
 
-TEST(FlipLdr, RejectsMismatchedImages) {
+TEST(flip_ldr, rejects_mismatched_images) {
     EXPECT_THROW(iblab::ldr_flip(flat(8, 8, 0), flat(8, 9, 0), ppd), iblab::error);
     image nan = flat(8, 8, 0);
     nan.data[5] = std::nanf("");

@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "approx/fresnel_schlick.h"
-#include "compare/fit_command.h"
-#include "compare/fresnel_fit.h"
-#include "compare/fresnel_plot.h"
-#include "compare/glass_angles.h"
-#include "renderer/error.h"
+#include "core/error.h"
+#include "fit/fit_command.h"
+#include "fit/fresnel_fit.h"
+#include "fit/fresnel_plot.h"
+#include "fit/glass_angles.h"
 #include "renderer/fresnel.h"
 #include "tests/temp_files.h"
 
@@ -35,7 +35,7 @@ double objective(const std::vector<fresnel_sample>& samples, double eta, double 
     return sum;
 }
 
-TEST(FresnelFit, recovers_synthetic_schlick) {
+TEST(fresnel_fit, recovers_synthetic_schlick) {
     struct truth {
         bool inside;
         double eta, power;
@@ -54,7 +54,7 @@ TEST(FresnelFit, recovers_synthetic_schlick) {
     }
 }
 
-TEST(FresnelFit, agrees_with_a_brute_force_grid_search) {
+TEST(fresnel_fit, agrees_with_a_brute_force_grid_search) {
     fresnel_fit_options o;  // n = 1.5, outside-in, uniform in cos
     o.samples = 256;
     fresnel_fit_result r = fit_fresnel(o);
@@ -84,7 +84,7 @@ TEST(FresnelFit, agrees_with_a_brute_force_grid_search) {
     EXPECT_GT(r.sigma_power, 0);
 }
 
-TEST(FresnelFit, inside_handles_total_internal_reflection) {
+TEST(fresnel_fit, inside_handles_total_internal_reflection) {
     fresnel_fit_options o;
     o.inside = true;
     o.samples = 512;
@@ -108,7 +108,7 @@ TEST(FresnelFit, inside_handles_total_internal_reflection) {
     EXPECT_LT(r.rms_after, r.rms_before);
 }
 
-TEST(FresnelFit, the_measure_matters) {
+TEST(fresnel_fit, the_measure_matters) {
     fresnel_fit_options o;
     o.samples = 256;
     fresnel_fit_result by_cos = fit_fresnel(o);
@@ -128,7 +128,7 @@ TEST(FresnelFit, the_measure_matters) {
     EXPECT_NEAR(total, 1, 1e-12);
 }
 
-TEST(FresnelFit, scene_glass_angles_of_the_default_scene) {
+TEST(fresnel_fit, scene_glass_angles_of_the_default_scene) {
     scene s = load_scene({std::string(IBLAB_SCENES) + "/default.json", "", 80, 60});
     bvh accel(s);
     for (bool inside : {false, true}) {
@@ -143,9 +143,10 @@ TEST(FresnelFit, scene_glass_angles_of_the_default_scene) {
 using testing::run_iblab;
 using testing::run_result;
 
-TEST(FresnelFit, command_writes_json_and_png) {
+TEST(fresnel_fit, command_writes_json_and_png) {
     temp_dir dir;
-    run_result r = run_iblab("fit fresnel --ior 1.5 --samples 256 -o " + dir.file("out/fit.json"), dir);
+    run_result r = run_iblab(
+        {"fit", "fresnel", "--ior", "1.5", "--samples", "256", "-o", dir.file("out/fit.json")}, dir);
     ASSERT_EQ(r.status, 0) << r.err;
     std::ifstream in(dir.file("out/fit.json"));
     nlohmann::json j = nlohmann::json::parse(in);
@@ -162,9 +163,9 @@ TEST(FresnelFit, command_writes_json_and_png) {
             << "left behind: " << entry.path();
 }
 
-TEST(FresnelFit, bad_weight_is_one_error_line_and_no_output) {
+TEST(fresnel_fit, bad_weight_is_one_error_line_and_no_output) {
     temp_dir dir;
-    run_result r = run_iblab("fit fresnel --weight bogus -o " + dir.file("out/fit.json"), dir);
+    run_result r = run_iblab({"fit", "fresnel", "--weight", "bogus", "-o", dir.file("out/fit.json")}, dir);
     EXPECT_NE(r.status, 0);
     EXPECT_EQ(r.err.rfind("iblab: error: --weight: ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find("'bogus'"), std::string::npos) << r.err;
@@ -172,7 +173,7 @@ TEST(FresnelFit, bad_weight_is_one_error_line_and_no_output) {
     EXPECT_FALSE(fs::exists(dir.file("out")));
 }
 
-TEST(FresnelFit, a_failed_plot_throws_and_leaves_nothing) {
+TEST(fresnel_fit, a_failed_plot_throws_and_leaves_nothing) {
     temp_dir dir;
     fs::create_directories(dir.file("plot.png"));  // matplotlib cannot save over a folder
     try {
@@ -195,7 +196,7 @@ namespace {
 // two critical angles as breakpoints, minimized by Nelder-Mead and by Powell (both agree to 1e-9).
 constexpr double independent_eta = 1.4994163, independent_power = 4.8701003;
 
-TEST(FresnelFit, inside_default_quadrature_is_converged_across_the_critical_angle) {
+TEST(fresnel_fit, inside_default_quadrature_is_converged_across_the_critical_angle) {
     fresnel_fit_options o;
     o.inside = true;
     fresnel_fit_result by_default = fit_fresnel(o);
@@ -217,7 +218,7 @@ TEST(FresnelFit, inside_default_quadrature_is_converged_across_the_critical_angl
     EXPECT_NEAR(tir, cos_c, 1e-12);
 }
 
-TEST(FresnelFit, the_plain_midpoint_rule_would_not_have_been) {
+TEST(fresnel_fit, the_plain_midpoint_rule_would_not_have_been) {
     // What the issue measured: 1024 midpoints across the kink put power 0.07 off. The same
     // objective by hand on midpoints, at the converged answer and at the old one: the old one
     // minimizes the midpoint objective better, i.e. the midpoint rule biases the fit.
@@ -229,7 +230,7 @@ TEST(FresnelFit, the_plain_midpoint_rule_would_not_have_been) {
     EXPECT_LT(objective(midpoints, 1.49870, 4.804), objective(midpoints, independent_eta, independent_power));
 }
 
-TEST(FresnelFit, a_rank_deficient_covariance_has_no_sigma_and_glog_stays_quiet) {
+TEST(fresnel_fit, a_rank_deficient_covariance_has_no_sigma_and_glog_stays_quiet) {
     // every sample under total internal reflection for any eta near 1.5: no residual moves
     fresnel_fit_options o;
     o.inside = true;

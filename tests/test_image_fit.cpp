@@ -5,8 +5,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "compare/image_fit.h"
-#include "renderer/error.h"
+#include "core/error.h"
+#include "fit/image_fit.h"
 #include "tests/temp_files.h"
 #include "tests/test_scenes.h"
 
@@ -65,10 +65,16 @@ TEST(image_fit, parameters_parse) {
 
 TEST(image_fit, command_writes_json_and_plot_or_nothing) {
     testing::temp_dir dir;
-    std::string scene = std::string(IBLAB_SCENES) + "/default.json --width 48 --height 36";
-    ASSERT_EQ(testing::run_iblab("render " + scene + " --spp 2 -q -o " + dir.file("gt.exr"), dir).status, 0);
-    testing::run_result r = testing::run_iblab(
-        "fit image " + scene + " --reference " + dir.file("gt.exr") + " -o " + dir.file("out/fit.json"), dir);
+    std::string scene = std::string(IBLAB_SCENES) + "/default.json";
+    ASSERT_EQ(testing::run_iblab({"render", scene, "--width", "48", "--height", "36", "--spp", "2", "-q",
+                                  "-o", dir.file("gt.exr")},
+                                 dir)
+                  .status,
+              0);
+    testing::run_result r =
+        testing::run_iblab({"fit", "image", scene, "--width", "48", "--height", "36", "--reference",
+                            dir.file("gt.exr"), "-o", dir.file("out/fit.json")},
+                           dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(std::filesystem::exists(dir.file("out/fit.png")));
     std::ifstream in(dir.file("out/fit.json"));
@@ -77,10 +83,10 @@ TEST(image_fit, command_writes_json_and_plot_or_nothing) {
         EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_LE(j["after"]["rms"].get<double>(), j["before"]["rms"].get<double>());
     // a reference of another size: one line, nothing written
-    r = testing::run_iblab("fit image " + std::string(IBLAB_SCENES) +
-                               "/default.json --width 40 --height 30 --reference " + dir.file("gt.exr") +
-                               " -o " + dir.file("bad/fit.json"),
-                           dir);
+    r = testing::run_iblab(
+        {"fit", "image", std::string(IBLAB_SCENES) + "/default.json", "--width", "40", "--height", "30",
+         "--reference", dir.file("gt.exr"), "-o", dir.file("bad/fit.json")},
+        dir);
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.err.find(dir.file("gt.exr") + ": is 48x36, but the scene's film is 40x30"), std::string::npos)
         << r.err;

@@ -14,7 +14,7 @@
 #include "approx/irradiance_command.h"
 #include "approx/irradiance_convolve.h"
 #include "approx/sh9.h"
-#include "renderer/image.h"
+#include "core/image.h"
 #include "tests/test_scenes.h"
 
 namespace iblab {

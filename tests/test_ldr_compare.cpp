@@ -13,7 +13,8 @@
 
 #include "compare/compare_command.h"
 #include "compare/image_ops.h"
-#include "renderer/image.h"
+#include "core/image.h"
+#include "core/process.h"
 #include "renderer/render_command.h"
 #include "tests/flip_oracle.h"
 #include "tests/temp_files.h"
@@ -75,14 +76,15 @@ TEST(ldr_images, an_8_bit_png_decodes_to_the_srgb_formula_and_keeps_its_codes) {
 TEST(ldr_images, sixteen_bit_tiff_and_linear_png_decode_with_their_colour_space) {
     temp_dir dir;
     // oiiotool (openimageio-tools, one of the Makefile's packages) writes the files
-    auto oiiotool = [&](const std::string& args) {
-        ASSERT_EQ(std::system(("oiiotool " + args + " >/dev/null 2>&1").c_str()), 0) << args;
+    auto oiiotool = [&](std::vector<std::string> args) {
+        args.insert(args.begin(), {"oiiotool", "--pattern", "constant:color=0.5,0.25,0.75", "4x4", "3"});
+        ASSERT_EQ(run_process({.argv = args, .out = to_null(), .err = to_null()}).status, 0)
+            << shell_command_line(args);
     };
-    oiiotool("--pattern constant:color=0.5,0.25,0.75 4x4 3 -d uint16 -o " + dir.file("a16.tif"));
-    oiiotool("--pattern constant:color=0.5,0.25,0.75 4x4 3 -d uint16 -o " + dir.file("a16.png"));
-    oiiotool("--pattern constant:color=0.5,0.25,0.75 4x4 3 -d uint8 --attrib oiio:ColorSpace linear -o " +
-             dir.file("lin.png"));
-    oiiotool("--pattern constant:color=0.5,0.25,0.75 4x4 3 -d uint8 -o " + dir.file("a.jpg"));
+    oiiotool({"-d", "uint16", "-o", dir.file("a16.tif")});
+    oiiotool({"-d", "uint16", "-o", dir.file("a16.png")});
+    oiiotool({"-d", "uint8", "--attrib", "oiio:ColorSpace", "linear", "-o", dir.file("lin.png")});
+    oiiotool({"-d", "uint8", "-o", dir.file("a.jpg")});
     ldr_image jpeg = read_ldr_image(dir.file("a.jpg"));
     EXPECT_EQ(jpeg.transfer, transfer_function::srgb);
     EXPECT_EQ(jpeg.bits, 8);
@@ -201,9 +203,8 @@ TEST(ldr_compare, the_cli_reports_ldr_flip) {
     temp_dir dir;
     write_grey_png(dir.file("t.png"), 32, 32, 16, 120, 60);
     write_grey_png(dir.file("r.png"), 32, 32, 16, 100, 60);
-    run_result r = run_iblab(
-        fmt::format("compare {} {} -o {}", dir.file("t.png"), dir.file("r.png"), dir.file("out/report.json")),
-        dir);
+    run_result r =
+        run_iblab({"compare", dir.file("t.png"), dir.file("r.png"), "-o", dir.file("out/report.json")}, dir);
     ASSERT_EQ(r.status, 0) << r.err;
     nlohmann::json j = read_json(dir.file("out/report.json"));
     EXPECT_EQ(j["metrics"]["flip"]["kind"], "ldr");

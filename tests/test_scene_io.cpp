@@ -10,9 +10,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "renderer/error.h"
-#include "renderer/image.h"
-#include "renderer/scene.h"
+#include "core/error.h"
+#include "core/image.h"
+#include "core/process.h"
+#include "scene/scene.h"
 #include "tests/temp_files.h"
 
 namespace iblab {
@@ -241,9 +242,10 @@ TEST(gltf, bad_files_throw_naming_the_file) {
 using testing::run_iblab;
 using testing::run_result;
 
-void expect_clean_failure(const std::string& args, const std::string& names, const temp_dir& dir) {
-    run_result r = run_iblab(args + " -q -o " + dir.file("out/x.exr"), dir);
-    EXPECT_NE(r.status, 0) << args;
+void expect_clean_failure(std::vector<std::string> args, const std::string& names, const temp_dir& dir) {
+    args.insert(args.end(), {"-q", "-o", dir.file("out/x.exr")});
+    run_result r = run_iblab(args, dir);
+    EXPECT_NE(r.status, 0) << shell_command_line(args);
     EXPECT_NE(r.err.find(names), std::string::npos) << "stderr: " << r.err;
     EXPECT_NE(r.err.find("iblab: error: "), std::string::npos) << r.err;
     // one line of error (warnings may come before it)
@@ -254,25 +256,25 @@ void expect_clean_failure(const std::string& args, const std::string& names, con
 
 TEST(bad_input, missing_scene_file) {
     temp_dir dir;
-    expect_clean_failure("render " + dir.file("nope.json"), dir.file("nope.json") + ": no such file", dir);
+    expect_clean_failure({"render", dir.file("nope.json")}, dir.file("nope.json") + ": no such file", dir);
 }
 
 TEST(bad_input, card_with_an_unknown_key) {
     temp_dir dir;
     std::ofstream(dir.file("card.json")) << R"({"gltf": "x.glb", "colour": 1})";
-    expect_clean_failure("render " + dir.file("card.json"), "unknown key 'colour'", dir);
+    expect_clean_failure({"render", dir.file("card.json")}, "unknown key 'colour'", dir);
 }
 
 TEST(bad_input, card_that_is_not_json) {
     temp_dir dir;
     std::ofstream(dir.file("card.json")) << "{ not json";
-    expect_clean_failure("render " + dir.file("card.json"), dir.file("card.json") + ": not a scene card",
+    expect_clean_failure({"render", dir.file("card.json")}, dir.file("card.json") + ": not a scene card",
                          dir);
 }
 
 TEST(bad_input, gltf_without_env) {
     temp_dir dir;
-    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.glb", "needs --env", dir);
+    expect_clean_failure({"render", std::string(IBLAB_SCENES) + "/default.glb"}, "needs --env", dir);
 }
 
 TEST(bad_input, environment_with_a_nan_texel) {
@@ -280,7 +282,7 @@ TEST(bad_input, environment_with_a_nan_texel) {
     image env(8, 4, 3);
     env.at(5, 2, 1) = NAN;
     write_exr(dir.file("nan.exr"), {{"", &env}});
-    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.glb --env " + dir.file("nan.exr"),
+    expect_clean_failure({"render", std::string(IBLAB_SCENES) + "/default.glb", "--env", dir.file("nan.exr")},
                          dir.file("nan.exr") + ": texel (5, 2) channel G is NaN", dir);
 }
 
@@ -318,7 +320,7 @@ TEST(bad_input, exr_attribute_larger_than_the_file) {
                   std::string::npos)
             << e.what();
     }
-    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.glb --env " + dir.file("a.exr"),
+    expect_clean_failure({"render", std::string(IBLAB_SCENES) + "/default.glb", "--env", dir.file("a.exr")},
                          "Invalid size 1073741824", dir);
 
     // two parts, each with its own header (OpenImageIO writes them as a multi-part file)
@@ -424,21 +426,20 @@ TEST(bad_input, garbage_glb) {
     temp_dir dir;
     std::ofstream(dir.file("bad.glb")) << "garbage";
     expect_clean_failure(
-        "render " + dir.file("bad.glb") + " --env " + std::string(IBLAB_SCENES) + "/env/courtyard.exr",
+        {"render", dir.file("bad.glb"), "--env", std::string(IBLAB_SCENES) + "/env/courtyard.exr"},
         dir.file("bad.glb"), dir);
 }
 
 TEST(bad_input, unknown_layer) {
     temp_dir dir;
-    expect_clean_failure("render " + std::string(IBLAB_SCENES) + "/default.json --aov albedo,shadows",
+    expect_clean_failure({"render", std::string(IBLAB_SCENES) + "/default.json", "--aov", "albedo,shadows"},
                          "unknown value 'shadows'", dir);
 }
 
 TEST(cli, render_writes_image_json_and_preview) {
     temp_dir dir;
-    run_result r = run_iblab("render " + std::string(IBLAB_SCENES) +
-                                 "/default.json --spp 2 --width 32 --height 24 -q --aov ao,depth -o " +
-                                 dir.file("r.exr"),
+    run_result r = run_iblab({"render", std::string(IBLAB_SCENES) + "/default.json", "--spp", "2", "--width",
+                              "32", "--height", "24", "-q", "--aov", "ao,depth", "-o", dir.file("r.exr")},
                              dir);
     ASSERT_EQ(r.status, 0) << r.err;
     ASSERT_TRUE(fs::exists(dir.file("r.png")));

@@ -7,7 +7,7 @@
 
 #include "renderer/bvh.h"
 #include "renderer/render.h"
-#include "renderer/scene.h"
+#include "scene/scene.h"
 
 namespace iblab {
 namespace {
@@ -22,7 +22,7 @@ std::vector<std::string> scene_cards() {
     return cards;
 }
 
-TEST(SceneSet, EveryCardRendersToFinitePixels) {
+TEST(scene_set, every_card_renders_to_finite_pixels) {
     std::vector<std::string> cards = scene_cards();
     ASSERT_GE(cards.size(), size_t(12));
     for (const std::string& card : cards) {
@@ -54,7 +54,7 @@ TEST(SceneSet, EveryCardRendersToFinitePixels) {
 }
 
 // The techniques of issue 8, section 6, each with a scene whose materials call for it.
-TEST(SceneSet, CoversEveryTechnique) {
+TEST(scene_set, covers_every_technique) {
     auto types_of = [](const std::string& name) {
         scene_request request;
         request.path = std::string(IBLAB_SCENES) + "/" + name + ".json";

@@ -1,8 +1,8 @@
 // Scenes built in code for the analytic tests.
 #pragma once
 
-#include "renderer/image.h"
-#include "renderer/scene.h"
+#include "core/image.h"
+#include "scene/scene.h"
 
 namespace iblab::testing {
 

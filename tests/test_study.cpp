@@ -5,7 +5,7 @@
 #include <fstream>
 #include <functional>
 
-#include "compare/study.h"
+#include "study/study.h"
 #include "tests/temp_files.h"
 #include "tests/test_scenes.h"
 

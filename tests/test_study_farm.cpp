@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "compare/study.h"
+#include "core/error.h"
+#include "core/image.h"
 #include "farm/local_engine.h"
 #include "farm/plan.h"
-#include "renderer/error.h"
-#include "renderer/image.h"
+#include "study/study.h"
 #include "tests/temp_files.h"
 #include "tests/test_scenes.h"
 

@@ -1,23 +1,16 @@
-// compare/study_report.py: results.json (STUDY_SCHEMA.md) into charts and one self-contained
+// study/study_report.py: results.json (STUDY_SCHEMA.md) into charts and one self-contained
 // report.html, which must load in headless Chromium with every image and no script error.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <thread>
 
-#include "renderer/image.h"
+#include "core/image.h"
+#include "core/process.h"
 #include "tests/temp_files.h"
-
-extern char** environ;
 
 namespace iblab {
 namespace {
@@ -95,51 +88,26 @@ struct script_run {
 };
 
 script_run run_report(const temp_dir& dir) {
-    std::string script = std::string(IBLAB_SOURCE_DIR) + "/compare/study_report.py";
+    std::string script = std::string(IBLAB_SOURCE_DIR) + "/study/study_report.py";
     std::string err_file = dir.file("report_stderr.txt");
-    int status = std::system(
-        (python + " " + script + " " + dir.path.string() + " > /dev/null 2> " + err_file).c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(err_file)};
+    int status =
+        run_process({.argv = {python, script, dir.path.string()}, .out = to_null(), .err = to_file(err_file)})
+            .status;
+    return {status, read_text(err_file)};
 }
 
-// Runs chromium (its own process group, so that the whole of it is stopped by its pid), stdout
-// into `out`; kills the group after `timeout`. Returns the exit status, or -1 on the timeout.
+// Runs chromium in its own process group, so that the whole of it is stopped when it ends or
+// times out, stdout into `out` and stderr into `out`.stderr. Returns the exit status, or -1 on the
+// timeout.
 int run_chromium(const std::vector<std::string>& args, const std::string& out, std::chrono::seconds timeout) {
-    std::vector<std::string> all{chromium};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, (out + ".stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawnattr_t attributes;
-    posix_spawnattr_init(&attributes);
-    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&attributes, 0);
-    pid_t pid = 0;
-    int failed = posix_spawn(&pid, chromium.c_str(), &actions, &attributes, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attributes);
-    if (failed) return -2;
-    auto deadline = std::chrono::steady_clock::now() + timeout;
-    int status = 0;
-    bool exited = false;
-    while (std::chrono::steady_clock::now() < deadline) {
-        if (waitpid(pid, &status, WNOHANG) == pid) {
-            exited = true;
-            break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    kill(-pid, SIGKILL);  // the browser and whatever it started, left over or timed out
-    if (!exited) {
-        waitpid(pid, &status, 0);
-        return -1;
-    }
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::vector<std::string> argv{chromium};
+    argv.insert(argv.end(), args.begin(), args.end());
+    process_result r = run_process({.argv = argv,
+                                    .out = to_file(out),
+                                    .err = to_file(out + ".stderr"),
+                                    .timeout_seconds = double(timeout.count()),
+                                    .own_group = true});
+    return r.timed_out ? -1 : r.status;
 }
 
 std::vector<std::string> chromium_flags(const temp_dir& dir, const std::string& profile) {
@@ -156,7 +124,7 @@ std::vector<std::string> chromium_flags(const temp_dir& dir, const std::string& 
             "--user-data-dir=" + (dir.path / profile).string()};
 }
 
-TEST(StudyReport, WritesTheChartsAndOneSelfContainedPage) {
+TEST(study_report, writes_the_charts_and_one_self_contained_page) {
     temp_dir dir;
     nlohmann::json results = write_fixture(dir);
     script_run run = run_report(dir);
@@ -214,7 +182,7 @@ TEST(StudyReport, WritesTheChartsAndOneSelfContainedPage) {
     EXPECT_NE(page.find(summary.substr(0, 60)), std::string::npos);
 }
 
-TEST(StudyReport, LoadsInHeadlessChromiumWithEveryImageAndNoScriptError) {
+TEST(study_report, loads_in_headless_chromium_with_every_image_and_no_script_error) {
     if (!fs::exists(chromium))
         GTEST_SKIP() << chromium << " is not installed (make test installs the Debian package chromium)";
     temp_dir dir;
@@ -264,7 +232,7 @@ TEST(StudyReport, LoadsInHeadlessChromiumWithEveryImageAndNoScriptError) {
 }
 
 // Strict about the version and the required fields, with one line naming the file; no page then.
-TEST(StudyReport, RejectsBadResultsWithOneLine) {
+TEST(study_report, rejects_bad_results_with_one_line) {
     temp_dir dir;
     nlohmann::json good = write_fixture(dir);
     auto expect_rejected = [&](const nlohmann::json& results, const std::string& why,

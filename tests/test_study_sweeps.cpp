@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "compare/study.h"
+#include "study/study.h"
 #include "tests/temp_files.h"
 #include "tests/test_scenes.h"
 

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "approx/fresnel_schlick.h"
-#include "compare/sweep.h"
 #include "renderer/fresnel.h"
+#include "sweep/sweep.h"
 
 namespace iblab {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "compare/sweep.h"
+#include "sweep/sweep.h"
 
 namespace iblab {
 

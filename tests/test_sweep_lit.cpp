@@ -6,7 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "compare/sweep.h"
+#include "sweep/sweep.h"
 #include "temp_files.h"
 #include "test_sweep.h"
 
@@ -100,7 +100,7 @@ TEST(sweep, parallax_exact_at_the_centre_of_an_environment_at_infinity) {
 
 TEST(sweep, command_writes_every_sweep_or_nothing) {
     testing::temp_dir dir;
-    auto run = testing::run_iblab("sweep all --quick -o " + dir.file("sweeps"), dir);
+    auto run = testing::run_iblab({"sweep", "all", "--quick", "-o", dir.file("sweeps")}, dir);
     ASSERT_EQ(run.status, 0) << run.err;
     namespace fs = std::filesystem;
     EXPECT_TRUE(fs::exists(dir.file("sweeps/summary.txt")));
@@ -126,7 +126,7 @@ TEST(sweep, command_writes_every_sweep_or_nothing) {
         EXPECT_EQ(nulls, never) << name;
     }
     // an unknown sweep: non-zero exit, nothing written, no temporary left
-    auto bad = testing::run_iblab("sweep nonsense -o " + dir.file("bad"), dir);
+    auto bad = testing::run_iblab({"sweep", "nonsense", "-o", dir.file("bad")}, dir);
     EXPECT_NE(bad.status, 0);
     EXPECT_FALSE(fs::exists(dir.file("bad")));
     for (const auto& e : fs::directory_iterator(dir.path))

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "compare/sweep.h"
 #include "renderer/render.h"
+#include "sweep/sweep.h"
 #include "test_sweep.h"
 
 namespace iblab {

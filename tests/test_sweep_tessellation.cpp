@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "compare/sweep.h"
+#include "sweep/sweep.h"
 #include "test_sweep.h"
 
 namespace iblab {

@@ -59,7 +59,7 @@ MUTANTS = [
      "a packet's hits written to the wrong lanes past the fourth", "bvh.*:determinism.*"),
     ("schlick_power", "approx/fresnel_schlick.h",
      "return f + (T(1) - f) * pow(T(1) - c, power);", "return f + (T(1) - f) * pow(T(1) - c, power + T(1));",
-     "Schlick's power one too high", "*chlick*:approx*:FresnelFit.*"),
+     "Schlick's power one too high", "*chlick*:approx*:fresnel_fit.*"),
     ("refraction_f_swapped", "approx/approx_render.cpp",
      "result[c] = transmitted * (1 - v.fresnel[c]) + reflected[c] * v.fresnel[c];",
      "result[c] = transmitted * v.fresnel[c] + reflected[c] * (1 - v.fresnel[c]);",
@@ -84,9 +84,9 @@ MUTANTS = [
      "    model.buffers[0].uri.clear();\n", "",
      "bake-ao's GLB keeps the input's buffer URI (data: URI or .bin) instead of its binary chunk",
      "ao_bake.*"),
-    ("inside_fit_midpoints", "compare/fresnel_fit.cpp",
+    ("inside_fit_midpoints", "fit/fresnel_fit.cpp",
      "if (o.inside) {\n        std::vector<double> kinks", "if ((false)) {\n        std::vector<double> kinks",
-     "the inside Fresnel fit by the midpoint rule across the critical angle", "FresnelFit.*"),
+     "the inside Fresnel fit by the midpoint rule across the critical angle", "fresnel_fit.*"),
 ]
 
 

@@ -1,0 +1,56 @@
+// The recommendation: under an error budget, the cheapest variant (by GPU cost, then per-frame
+// time) whose error is within it, for the scene and for each material; what the scene does not
+// need; and where nothing meets the budget, the closest variant.
+#pragma once
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/enum_names.h"
+#include "study/study_variants.h"
+
+namespace iblab {
+
+enum class budget_metric { flip, relmse, ssim };
+inline constexpr std::array budget_metric_names = {"flip", "relmse", "ssim"};
+template <>
+inline constexpr auto& enum_names<budget_metric> = budget_metric_names;
+
+struct study_budget {
+    budget_metric metric = budget_metric::flip;
+    double value = 0.05;
+};
+
+/// The error a budget reads: HDR-FLIP's mean, relMSE (its upper bound where the reference is too
+/// noisy to give a value) or SSIM.
+double budget_value(const error_summary& e, budget_metric metric);
+bool within_budget(const error_summary& e, const study_budget& budget);
+
+struct recommended {
+    std::string variant;
+    bool within_budget = false;
+    std::string sentence;
+};
+
+struct recommendation {
+    recommended overall;
+    std::map<std::string, recommended> per_material;
+    std::vector<std::string> not_needed;
+    std::optional<std::string> closest;  // nothing meets the budget: the closest variant's id
+};
+
+/// Marks each variant's `pareto` (the front of frame seconds against the budget's metric).
+void mark_pareto_front(std::vector<variant_result>& variants, const study_budget& budget);
+
+/// For each group, the cheapest variant within budget among it and the baseline (else the one
+/// with the least error): their choices together, on top of the baseline.
+variant_settings recommended_combination(const std::vector<variant_result>& variants,
+                                         const study_budget& budget);
+
+recommendation recommend(const std::vector<variant_result>& variants,
+                         const std::vector<material_coverage>& seen, const study_budget& budget);
+
+}  // namespace iblab
