@@ -254,6 +254,11 @@ for name, ior in [("ior_zero.gltf", 0.0), ("ior_negative.gltf", -1.5)]:
     write(name, dump(doc))
     render_gltf(name, [name, "ior"])
 
+# every bound of the glTF 2.0 schema that iblab reads, and the spec's "must" rules (gltf_bounds_cases.py)
+import gltf_bounds_cases  # noqa: E402 (beside this file)
+gltf_bounds_cases.add_cases(write=write, case=case, render_gltf=render_gltf, quad_gltf=quad_gltf,
+                            glb_doc=glb_doc, glb=glb, dump=dump)
+
 # --- environment maps -------------------------------------------------------------------------
 def pfm(width, height, value=(1.0, 1.0, 1.0), special=None):
     """A little-endian RGB portable float map; special = ((x, y), (r, g, b)) for one texel."""
