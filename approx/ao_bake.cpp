@@ -186,6 +186,7 @@ nlohmann::json to_json(const bake_ao_result& r) {
 }
 
 void bake_ao_command(const std::string& input, const std::string& output, const ao_bake_options& options) {
+    check_outputs_apart({output, output + ".json"}, {input});
     bake_ao_result r = run_bake_ao(input, output, options);
     nlohmann::json info = to_json(r);
     write_outputs({{output,

@@ -9,6 +9,7 @@ namespace iblab {
 
 approx_command_result run_approx(const approx_command_options& options) {
     scene s = load_scene(options.scene);
+    check_outputs_apart({options.output, options.output + ".json"}, {options.scene.path, s.env.file});
     bvh accel(s);
     return {options, s.film.width, s.film.height, render_approx(s, accel, options.approx)};
 }

@@ -129,6 +129,7 @@ nlohmann::json to_json(const envconvert_result& r) {
 
 void envconvert_command(const envconvert_options& options) {
     check_exr_output(options.output);
+    check_outputs_apart({options.output, options.output + ".json"}, {options.input});
     envconvert_result r = run_envconvert(options);
     image pixels = envmap_image(r.converted);
     nlohmann::json info = to_json(r);

@@ -68,6 +68,7 @@ nlohmann::json to_json(const irradiance_result& r) {
 
 void irradiance_command(const irradiance_options& options) {
     check_exr_output(options.output);
+    check_outputs_apart({options.output, options.output + ".json"}, {options.input});
     irradiance_result r = run_irradiance(options);
     image out = envmap_image(r.irradiance);
     nlohmann::json info = to_json(r);

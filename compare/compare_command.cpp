@@ -192,6 +192,7 @@ compare_result run_compare(const compare_options& o) {
         throw error(o.map, "the map must be a .png file");
     if (o.colour_map != "inferno" && o.colour_map != "magma")
         throw error("--colormap", "expected inferno or magma, not '" + o.colour_map + "'");
+    check_outputs_apart({o.output, o.map}, {o.test, o.reference, o.reference_b});
     compare_image test = load_compare_image(o.test), reference = load_compare_image(o.reference);
     check_same_size(test.linear, o.test, reference.linear, o.reference);
     std::optional<compare_image> half_b;

@@ -33,6 +33,19 @@ void write_text(const std::string& path, const std::string& text) {
     if (!out.flush()) throw error(path, "cannot write");
 }
 
+void check_outputs_apart(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+    namespace fs = std::filesystem;
+    for (const std::string& output : outputs)
+        for (const std::string& input : inputs) {
+            std::error_code ec;
+            if (!output.empty() && !input.empty() && fs::equivalent(output, input, ec))
+                throw error(output,
+                            fmt::format("is also an input of this command{}: iblab does not write over what "
+                                        "it reads (name another output)",
+                                        input == output ? "" : " (" + input + ")"));
+        }
+}
+
 void check_exr_output(const std::string& path) {
     if (std::filesystem::path(path).extension() != ".exr")
         throw error(path, "the output must be an .exr file");

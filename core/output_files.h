@@ -23,4 +23,9 @@ void write_text(const std::string& path, const std::string& text);
 /// Throws iblab::error unless `path` names an .exr file: checked before any work is done.
 void check_exr_output(const std::string& path);
 
+/// Throws iblab::error naming the output if it is one of the command's inputs, however either is
+/// spelled (a link, another path to the same file): nothing iblab reads is ever written over.
+/// Checked before any work is done.
+void check_outputs_apart(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
+
 }  // namespace iblab

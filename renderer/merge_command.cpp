@@ -86,6 +86,7 @@ nlohmann::json to_json(const merge_result& r) {
 void merge_command(const merge_options& options) {
     if (std::filesystem::path(options.output).extension() != ".exr")
         throw error(options.output, "the output must be an .exr file");
+    check_outputs_apart({options.output, options.output + ".json", options.output + ".state"}, options.parts);
     merge_result result = run_merge(options);
     std::vector<output_file> files = render_outputs(options.output, result.render, to_json(result));
     files.push_back({options.output + ".state",

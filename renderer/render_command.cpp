@@ -190,6 +190,8 @@ render_command_result run_render(const render_command_options& options, const re
     if (r.sample_end >= 0 && r.time_budget > 0)
         throw error("--sample-range", "a sample range renders every sample of it: no --time");
     scene s = load_scene(options.scene);
+    check_outputs_apart({options.output, options.output + ".json", options.checkpoint},
+                        {options.scene.path, s.env.file});
     check_memory(options.scene.path, fmt::format("a {}x{} render", s.film.width, s.film.height),
                  render_memory_bytes(s.film.width, s.film.height, r));
     nlohmann::json identity = render_identity(s, options);

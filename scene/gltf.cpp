@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "scene/dispersion.h"
+#include "scene/gltf_bounds.h"
 #include "scene/scene.h"
 
 namespace iblab {
@@ -91,22 +92,36 @@ struct loader {
         return result;
     }
 
-    std::vector<uint32_t> read_indices(int index) const {
+    // `where` names the primitive's indices by their JSON path (meshes[0].primitives[1].indices).
+    std::vector<uint32_t> read_indices(int index, const std::string& where) const {
         view v = accessor_view(index, 1, "indices");
         std::vector<uint32_t> result(v.count);
+        uint32_t restart = 0;  // the type's largest value, which glTF forbids in indices
+        const char* type = "";
         for (size_t i = 0; i < v.count; ++i) {
             const unsigned char* p = v.data + i * v.stride;
             switch (v.component_type) {
-                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: result[i] = p[0]; break;
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                    result[i] = p[0], restart = 0xff, type = "UNSIGNED_BYTE";
+                    break;
                 case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
                     uint16_t x;
                     std::memcpy(&x, p, 2);
-                    result[i] = x;
+                    result[i] = x, restart = 0xffff, type = "UNSIGNED_SHORT";
                     break;
                 }
-                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&result[i], p, 4); break;
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+                    std::memcpy(&result[i], p, 4);
+                    restart = 0xffffffff, type = "UNSIGNED_INT";
+                    break;
                 default: fail(fmt::format("indices: unsupported component type {}", v.component_type));
             }
+            // section 3.7.2.1: "indices accessor MUST NOT contain the maximum possible value"
+            if (result[i] == restart)
+                fail(fmt::format(
+                    "{} = {}: element {} of accessors[{}] is {}, the primitive restart value of {}, "
+                    "which indices must not hold",
+                    where, index, i, index, restart, type));
         }
         return result;
     }
@@ -256,7 +271,8 @@ struct loader {
         }
         std::vector<uint32_t> indices;
         if (prim.indices >= 0) {
-            indices = read_indices(prim.indices);
+            indices = read_indices(
+                prim.indices, fmt::format("meshes[{}].primitives[{}].indices", gltf_mesh, gltf_primitive));
         } else {
             indices.resize(m.positions.size());
             for (size_t i = 0; i < indices.size(); ++i) indices[i] = uint32_t(i);
@@ -337,10 +353,10 @@ struct loader {
         out.lights.push_back(light);
     }
 
-    void add_node(int index, const mat4& parent, int depth) {
+    // The node's meshes, camera and light; returns its world transform.
+    mat4 add_node(int index, const mat4& parent) {
         if (index < 0 || size_t(index) >= model.nodes.size())
             fail(fmt::format("node {} does not exist", index));
-        if (depth > 64) fail("node hierarchy deeper than 64 (a cycle?)");
         const tinygltf::Node& node = model.nodes[size_t(index)];
         mat4 world = parent * local_transform(node);
         if (node.mesh >= 0) {
@@ -365,7 +381,24 @@ struct loader {
             }
         }
         add_light(node, world);
-        for (int child : node.children) add_node(child, world, depth + 1);
+        return world;
+    }
+
+    // A scene's nodes and their children, depth first, each node before its children and
+    // children in their order. The hierarchy is a set of trees (check_gltf_bounds held it to
+    // that), however deep: the walk keeps its own stack, not the call stack.
+    void add_scene(const std::vector<int>& roots) {
+        std::vector<std::pair<int, mat4>> stack;
+        for (auto root = roots.rbegin(); root != roots.rend(); ++root) stack.push_back({*root, mat4{}});
+        for (size_t visits = 0; !stack.empty(); ++visits) {
+            if (visits == model.nodes.size()) fail("the node hierarchy is not a set of trees");
+            auto [index, parent] = stack.back();
+            stack.pop_back();
+            mat4 world = add_node(index, parent);
+            const std::vector<int>& children = model.nodes[size_t(index)].children;
+            for (auto child = children.rbegin(); child != children.rend(); ++child)
+                stack.push_back({*child, world});
+        }
     }
 };
 
@@ -435,8 +468,7 @@ std::string percent_decoded(const std::string& uri) {
 }
 
 // Refuses a buffer or image URI that names a file outside the scene's folder, before reading any.
-void check_uris(const std::string& path, const scene_folder& folder) {
-    nlohmann::json doc = gltf_json(path);
+void check_uris(const std::string& path, const nlohmann::json& doc, const scene_folder& folder) {
     if (!doc.is_object()) return;
     for (const char* key : {"buffers", "images"}) {
         if (!doc.contains(key) || !doc[key].is_array()) continue;
@@ -469,7 +501,11 @@ gltf_content load_gltf(const std::string& path) {
         std::error_code ec;
         folder.root = fs::weakly_canonical(fs::absolute(fs::path(path)).parent_path(), ec);
     }
-    check_uris(path, folder);
+    // before tinygltf reads anything: the URIs, then every field's bounds (a JSON that does not
+    // parse is left to tinygltf, which names what is wrong)
+    nlohmann::json doc = gltf_json(path);
+    check_uris(path, doc, folder);
+    check_gltf_bounds(path, doc);
     gltf.SetFsCallbacks(
         {&scene_folder::exists, &scene_folder::expand, &scene_folder::read, &scene_folder::write, &folder});
     bool binary = path.size() >= 4 && path.compare(path.size() - 4, 4, ".glb") == 0;
@@ -499,7 +535,7 @@ gltf_content load_gltf(const std::string& path) {
     if (model.scenes.empty()) throw error(path, "the file has no scene");
     int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
     if (size_t(scene) >= model.scenes.size()) throw error(path, "the default scene does not exist");
-    for (int node : model.scenes[size_t(scene)].nodes) l.add_node(node, mat4{}, 0);
+    l.add_scene(model.scenes[size_t(scene)].nodes);
     if (l.out.degenerate_triangles > 0)
         warn(fmt::format("{}: skipped {} degenerate triangles (no area)", path, l.out.degenerate_triangles));
     if (l.out.meshes.empty()) throw error(path, "the default scene has no triangles");

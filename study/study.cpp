@@ -89,9 +89,14 @@ study_budget parse_budget(const std::string& text) {
     } catch (const std::exception&) {
         used = 0;
     }
-    if (used == 0 || used != text.size() - eq - 1 || !std::isfinite(b.value) || b.value < 0)
-        throw error("--budget",
-                    "expected a non-negative number after '=', not '" + text.substr(eq + 1) + "'");
+    if (used == 0 || used != text.size() - eq - 1 || !std::isfinite(b.value))
+        throw error("--budget", "expected a number after '=', not '" + text.substr(eq + 1) + "'");
+    const metric_range& range = budget_metric_ranges[size_t(b.metric)];
+    bool above_low = b.value > range.low || (range.low_included && b.value == range.low);
+    bool below_high = b.value < range.high || (range.high_included && b.value == range.high);
+    if (!above_low || !below_high)
+        throw error("--budget", fmt::format("{} is outside what {} can take ({})", text, to_string(b.metric),
+                                            range.text));
     return b;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -18,6 +19,18 @@ enum class budget_metric { flip, relmse, ssim };
 inline constexpr std::array budget_metric_names = {"flip", "relmse", "ssim"};
 template <>
 inline constexpr auto& enum_names<budget_metric> = budget_metric_names;
+/// The values each metric can take, which its budget must lie in: HDR-FLIP's mean [0, 1], relMSE
+/// [0, inf), SSIM (0, 1] (a budget of SSIM is the least allowed; 0 or below admits anything).
+struct metric_range {
+    double low, high;
+    bool low_included, high_included;
+    const char* text;
+};
+inline constexpr std::array budget_metric_ranges = {
+    metric_range{0, 1, true, true, "from 0 to 1"},
+    metric_range{0, std::numeric_limits<double>::infinity(), true, false, "0 or more"},
+    metric_range{0, 1, false, true, "above 0 and at most 1"}};
+static_assert(budget_metric_ranges.size() == budget_metric_names.size());
 
 struct study_budget {
     budget_metric metric = budget_metric::flip;

@@ -21,6 +21,10 @@ inline constexpr std::array sweep_kind_names = {"fresnel",  "sh-ringing",   "ao-
                                                 "parallax", "tessellation", "sampling"};
 template <>
 inline constexpr auto& enum_names<sweep_kind> = sweep_kind_names;
+/// Whether the sweep is lit by an environment map (sweep_options::env): the Fresnel and refraction
+/// sweeps compare formulas and directions only.
+inline constexpr std::array sweep_kind_lit = {false, true, true, false, true, true, true};
+static_assert(sweep_kind_lit.size() == sweep_kind_names.size());
 
 struct sweep_options {
     sweep_kind kind = sweep_kind::fresnel;

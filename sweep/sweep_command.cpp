@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/error.h"
@@ -56,6 +57,15 @@ void sweep_command(const sweep_command_options& o) {
         for (size_t k = 0; k < sweep_kind_names.size(); ++k) kinds.push_back(sweep_kind(k));
     } else {
         kinds.push_back(parse_enum<sweep_kind>(o.name, "sweep"));
+    }
+    if (!o.sweep.env.empty()) {
+        std::string lit;
+        for (size_t k = 0; k < sweep_kind_names.size(); ++k)
+            if (sweep_kind_lit[k]) lit += (lit.empty() ? "" : ", ") + std::string(sweep_kind_names[k]);
+        if (std::none_of(kinds.begin(), kinds.end(), [](sweep_kind k) { return sweep_kind_lit[size_t(k)]; }))
+            throw error("--env", fmt::format("the {} sweep uses no environment map (the lit sweeps: {})",
+                                             o.name, lit));
+        if (!fs::is_regular_file(o.sweep.env)) throw error("--env", o.sweep.env + ": no such file");
     }
     const fs::path out = fs::path(o.output).lexically_normal();
     const fs::path final_dir = out.has_filename() ? out : out.parent_path();

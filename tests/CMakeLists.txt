@@ -1,6 +1,6 @@
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(iblab_tests ${test_sources} chi2.cpp temp_files.cpp slurm_cluster.cpp)
-target_link_libraries(iblab_tests PRIVATE iblab_study GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
+target_link_libraries(iblab_tests PRIVATE iblab_cli GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
   OpenImageIO::OpenImageIO)
 add_dependencies(iblab_tests iblab)
 target_compile_definitions(iblab_tests PRIVATE

@@ -10,8 +10,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <thread>
 
+#include "cli/commands.h"
 #include "core/process.h"
 #include "tests/temp_files.h"
 
@@ -65,7 +67,10 @@ TEST(bad_inputs, every_case_of_the_corpus) {
         workers.emplace_back([&] {
             for (size_t i; (i = next++) < cases.size();) {
                 const fs::path out = dir.path / fmt::format("out{}", i);
-                std::vector<std::string> args = {cases[i].at("command").get<std::string>()};
+                // the command's words ("fit fresnel"), then its arguments
+                std::vector<std::string> args;
+                std::istringstream words(cases[i].at("command").get<std::string>());
+                for (std::string word; words >> word;) args.push_back(word);
                 for (const nlohmann::json& a : cases[i].at("args")) {
                     std::string arg = replace_all(a.get<std::string>(), "{bad}", bad.string());
                     arg = replace_all(arg, "{scenes}", IBLAB_SCENES);
@@ -101,7 +106,8 @@ TEST(bad_inputs, every_case_of_the_corpus) {
             continue;
         }
         ++failures_expected;
-        EXPECT_NE(code, 0) << args << "\n" << r.err;
+        // one exit status for every refusal, whatever layer refuses (README, "Exit status")
+        EXPECT_EQ(code, cli::exit_refused) << args << "\n" << r.err;
         // one line, the last, for errors of the library and of CLI11 (options) alike
         size_t at = r.err.find("iblab: error: ");
         ASSERT_NE(at, std::string::npos) << args << "\n" << r.err;
@@ -109,6 +115,63 @@ TEST(bad_inputs, every_case_of_the_corpus) {
         EXPECT_TRUE(r.left.empty()) << "left behind:" << r.left << " by " << args;
     }
     EXPECT_GE(failures_expected, 40);
+}
+
+std::string file_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Every command that reads a file refuses to write its output over it, however the output is
+// spelled (the same name, another path, a link), before any work: the file is left as it was.
+TEST(bad_inputs, no_output_is_written_over_an_input) {
+    testing::temp_dir dir;
+    const fs::path map = dir.path / "map.exr", glb = dir.path / "mesh.glb", link = dir.path / "link.exr";
+    fs::copy_file(fs::path(IBLAB_TEST_DATA) / "sunrise.exr", map);
+    fs::copy_file(fs::path(IBLAB_SCENES) / "meshes" / "suzanne.glb", glb);
+    fs::create_symlink(map, link);
+    const std::string card = dir.file("card.json"),
+                      quad = fs::path(IBLAB_TEST_DATA).parent_path() / "bad" / "good_quad.gltf";
+    fs::copy_file(quad, dir.path / "good_quad.gltf");
+    std::ofstream(card)
+        << R"({"gltf": "good_quad.gltf", "environment": {"file": "map.exr"}, "film": {"width": 8, "height": 8}})";
+    ASSERT_EQ(
+        testing::run_iblab(
+            {"render", card, "-q", "-o", dir.file("part.exr"), "--spp", "2", "--sample-range", "0:1"}, dir)
+            .status,
+        0)
+        << file_bytes(dir.path / "stderr.txt");
+    const std::string before = file_bytes(map), part = file_bytes(dir.path / "part.exr");
+    const std::vector<std::vector<std::string>> runs = {
+        {"render", card, "--spp", "1", "-q", "-o", map.string()},
+        {"render", card, "--spp", "1", "-q", "-o", (dir.path / "." / "map.exr").string()},
+        {"approx", card, "-o", link.string()},
+        {"irradiance", map.string(), "-o", map.string()},
+        {"envconvert", link.string(), "--to", "cube", "-o", map.string()},
+        {"bake-ao", glb.string(), "-o", glb.string()},
+        {"compare", map.string(), map.string(), "-o", dir.file("c.json"), "--map", dir.file("c.png"),
+         "--mask", "all"},
+        {"merge", dir.file("part.exr"), "-o", dir.file("part.exr")},
+    };
+    for (size_t i = 0; i < runs.size(); ++i) {
+        testing::run_result r = testing::run_iblab(runs[i], dir);
+        if (runs[i][0] == "compare") {  // a report beside its inputs is fine
+            EXPECT_EQ(r.status, 0) << r.err;
+            continue;
+        }
+        EXPECT_EQ(r.status, cli::exit_refused) << shell_command_line(runs[i]) << "\n" << r.err;
+        EXPECT_NE(r.err.find("is also an input of this command"), std::string::npos) << r.err;
+    }
+    EXPECT_TRUE(file_bytes(map) == before) << map << " was written over";
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_TRUE(file_bytes(dir.path / "part.exr") == part) << "part.exr was written over";
+    EXPECT_TRUE(file_bytes(glb) == file_bytes(fs::path(IBLAB_SCENES) / "meshes" / "suzanne.glb"))
+        << glb << " was written over";
+    // the compare map over its own test image
+    testing::run_result r = testing::run_iblab({"compare", dir.file("c.png"), dir.file("c.png"), "-o",
+                                                dir.file("d.json"), "--map", dir.file("c.png")},
+                                               dir);
+    EXPECT_EQ(r.status, cli::exit_refused) << r.err;
 }
 
 }  // namespace

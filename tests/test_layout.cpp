@@ -30,7 +30,7 @@ std::vector<std::string> parts_top_to_bottom() {
     EXPECT_NE(at, std::string::npos) << "README.md has no ## Layout section";
     std::string section = readme.substr(at, readme.find("\n## ", at + 1) - at);
     std::vector<std::string> parts;
-    std::regex row(R"(\n\| `(\w+)/` \| `iblab\w*` \|)");
+    std::regex row(R"(\n\| `(\w+)/` \| `iblab\w*`[^|]*\|)");
     for (std::sregex_iterator m(section.begin(), section.end(), row), end; m != end; ++m)
         parts.push_back((*m)[1]);
     return parts;

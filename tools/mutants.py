@@ -87,6 +87,21 @@ MUTANTS = [
     ("inside_fit_midpoints", "fit/fresnel_fit.cpp",
      "if (o.inside) {\n        std::vector<double> kinks", "if ((false)) {\n        std::vector<double> kinks",
      "the inside Fresnel fit by the midpoint rule across the critical angle", "fresnel_fit.*"),
+    ("budget_ssim_zero_allowed", "study/study_recommendation.h",
+     'metric_range{0, 1, false, true, "above 0 and at most 1"}', 'metric_range{0, 1, true, true, "above 0 and at most 1"}',
+     "a budget of SSIM 0 (which admits anything) accepted", "bad_inputs.*"),
+    ("option_range_as_double", "cli/commands.cpp",
+     "double value = double(float(parsed));", "double value = parsed;",
+     "an option's range checked in double: --eta 1e39 reaches the method as Inf", "bad_inputs.*"),
+    ("output_over_input", "core/output_files.cpp",
+     "if (!output.empty() && !input.empty() && fs::equivalent(output, input, ec))",
+     "if (!output.empty() && !input.empty() && output == input && fs::equivalent(output, input, ec))",
+     "an output over an input refused only when spelled the same", "bad_inputs.no_output*"),
+    ("gltf_exclusive_minimum_inclusive", "scene/gltf_bounds.cpp",
+     "if (rule.exclusive_minimum && !(x > *rule.exclusive_minimum))",
+     "if (rule.exclusive_minimum && !(x >= *rule.exclusive_minimum))",
+     "a glTF schema's exclusiveMinimum checked as inclusive (yfov 0, attenuationDistance 0 let through)",
+     "gltf_bounds.*"),
 ]
 
 

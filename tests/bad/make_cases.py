@@ -153,7 +153,7 @@ render_gltf("accessor_past_view.gltf", ["accessor_past_view.gltf"])
 doc, data = quad_gltf()
 doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 99
 write("accessor_missing.gltf", dump(doc))
-render_gltf("accessor_missing.gltf", ["accessor_missing.gltf", "accessor 99"])
+render_gltf("accessor_missing.gltf", ["accessor_missing.gltf", "attributes.POSITION = 99", "accessors"])
 
 doc, data = quad_gltf()
 doc["accessors"][0]["type"] = "VEC2"
@@ -418,7 +418,7 @@ APPROX = ["--width", "8", "--height", "8", "-o", "{out}/a.exr"]
 case("approx_eta_zero", "approx", [GOOD_CARD, "--eta", "0"] + APPROX, ["--eta"])
 case("approx_eta_nan", "approx", [GOOD_CARD, "--eta", "nan"] + APPROX, ["--eta", "positive number"])
 case("approx_fresnel_power_inf", "approx", [GOOD_CARD, "--fresnel-power", "inf"] + APPROX,
-     ["--fresnel-power", "finite number"])
+     ["--fresnel-power", "positive number"])
 case("approx_etas_negative", "approx", [GOOD_CARD, "--etas", "0.6,-0.7,0.7"] + APPROX, ["--etas"])
 case("approx_draco", "approx", ["{bad}/requires_draco.gltf", "--env", "{bad}/wide_8x4.pfm"] + APPROX,
      ["requires_draco.gltf", "KHR_draco_mesh_compression"])
@@ -464,6 +464,106 @@ case("compare_nan", "compare", ["{bad}/nan_texel.pfm", "{bad}/small_8x4.pfm", "-
 case("compare_missing", "compare", ["{bad}/small_8x4.pfm", "{bad}/nowhere.exr", "-o", "{out}/c.json"],
      ["nowhere.exr"])
 
+# --- every option, each outside the range its method gives it (cli/commands.cpp states them) ----
+R = ["-q", "-o", "{out}/r.exr"]
+A = ["--width", "8", "--height", "8", "-o", "{out}/a.exr"]
+ST = ["-o", "{out}/study"]
+OPTION_CASES = [  # command, its other arguments, the option, a value outside its range, the words expected
+    ("render", [GOOD_CARD] + R, "--time", "0", "positive number"),
+    ("render", [GOOD_CARD] + R, "--time", "nan", "positive number"),
+    ("render", [GOOD_CARD] + R, "--threads", "-1", "non-negative number"),
+    ("render", [GOOD_CARD] + R, "--max-depth", "-1", "non-negative number"),
+    ("render", [GOOD_CARD] + R, "--seed", "-1", "whole number from 0"),
+    ("render", [GOOD_CARD] + R, "--seed", "1.5", "whole number from 0"),
+    ("render", [GOOD_CARD] + R, "--height", "0", "positive number"),
+    ("render", [GOOD_CARD] + R, "--checkpoint-every", "-1", "non-negative number"),
+    ("render", [GOOD_CARD] + R, "--integrator", "bidirectional", "bidirectional"),
+    ("render", [GOOD_CARD] + R, "--light-sampling", "cosine", "cosine"),
+    ("render", [GOOD_CARD] + R, "--sample-range", "5:2", "0 <= A < B"),
+    ("approx", [GOOD_CARD] + A, "--fresnel-power", "0", "positive number"),
+    ("approx", [GOOD_CARD] + A, "--fresnel-power", "-5", "positive number"),
+    ("approx", [GOOD_CARD] + A, "--shininess", "0", "positive number"),
+    ("approx", [GOOD_CARD] + A, "--ao-rays", "0", "positive number"),
+    ("approx", [GOOD_CARD] + A, "--spp", "-2", "positive number"),
+    ("approx", [GOOD_CARD] + A, "--seed", "-1", "whole number from 0"),
+    ("approx", [GOOD_CARD] + A, "--irradiance", "spherical", "spherical"),
+    ("approx", [GOOD_CARD] + A, "--etas", "0.6,0.7", "three positive numbers"),
+    ("approx", [GOOD_CARD] + A, "--etas", "0.6,0.7,1e39", "three positive numbers"),  # Inf as a float
+    ("approx", [GOOD_CARD] + A, "--eta", "1e39", "positive number"),  # Inf as a float
+    ("approx", [GOOD_CARD] + A, "--eta", "1e-50", "positive number"),  # zero as a float
+    ("approx", [GOOD_CARD] + A, "--toon-ramps", "{bad}/small_8x4.pfm", "three images"),
+    ("irradiance", ["{bad}/wide_8x4.pfm"] + IRR, "--size", "0x0", "positive whole numbers"),
+    ("irradiance", ["{bad}/wide_8x4.pfm"] + IRR, "--size", "64x32px", "positive whole numbers"),
+    ("irradiance", ["{bad}/wide_8x4.pfm"] + IRR, "--format", "mercator", "mercator"),
+    ("irradiance", ["{bad}/wide_8x4.pfm"] + IRR, "--method", "montecarlo", "montecarlo"),
+    ("envconvert", ["{bad}/wide_8x4.pfm", "--to", "cube", "-o", "{out}/c.exr"], "--size", "-4",
+     "positive whole numbers"),
+    ("envconvert", ["{bad}/wide_8x4.pfm", "-o", "{out}/c.exr"], "--to", "sphere", "sphere"),
+    ("envconvert", ["{bad}/wide_8x4.pfm", "--to", "cube", "-o", "{out}/c.exr"], "--format", "mercator",
+     "mercator"),
+    ("bake-ao", ["{bad}/good_quad.gltf"] + BAKE, "--seed", "-1", "whole number from 0"),
+    ("bake-ao", ["{bad}/good_quad.gltf"] + BAKE, "--max-distance", "0", "positive number"),
+    ("compare", ["{bad}/small_8x4.pfm", "{bad}/small_8x4.pfm", "-o", "{out}/c.json"], "--map-max", "0",
+     "positive number"),
+    ("compare", ["{bad}/small_8x4.pfm", "{bad}/small_8x4.pfm", "-o", "{out}/c.json"], "--colormap", "viridis",
+     "viridis"),
+    ("compare", ["{bad}/small_8x4.pfm", "{bad}/small_8x4.pfm", "-o", "{out}/c.json"], "--map-kind", "loudness",
+     "loudness"),
+    ("fit fresnel", ["-o", "{out}/f.json"], "--ior", "1", "above 1"),
+    ("fit fresnel", ["-o", "{out}/f.json"], "--ior", "nan", "above 1"),
+    ("fit fresnel", ["-o", "{out}/f.json"], "--samples", "0", "positive number"),
+    ("fit fresnel", ["-o", "{out}/f.json"], "--bins", "0", "positive number"),
+    ("fit fresnel", ["-o", "{out}/f.json"], "--weight", "sine", "sine"),
+    ("fit image", [GOOD_CARD, "--reference", "{bad}/small_8x8.pfm", "-o", "{out}/f.json"], "--spp", "0",
+     "positive number"),
+    ("fit image", [GOOD_CARD, "--reference", "{bad}/small_8x8.pfm", "-o", "{out}/f.json"], "--fresnel-power",
+     "0", "positive number"),
+    ("fit image", [GOOD_CARD, "--reference", "{bad}/small_8x8.pfm", "-o", "{out}/f.json"], "--params",
+     "eta,gamma", "gamma"),
+    ("fit ao-bounce", [GOOD_CARD, "--reference", "{bad}/small_8x8.pfm", "-o", "{out}/f.json"], "--width", "0",
+     "positive number"),
+    ("study", [GOOD_CARD] + ST, "--budget", "flip=1.5", "from 0 to 1"),
+    ("study", [GOOD_CARD] + ST, "--budget", "ssim=0", "above 0 and at most 1"),
+    ("study", [GOOD_CARD] + ST, "--budget", "relmse=-1", "0 or more"),
+    ("study", [GOOD_CARD] + ST, "--budget", "psnr=30", "psnr"),
+    ("study", [GOOD_CARD] + ST, "--repeats", "0", "positive number"),
+    ("study", [GOOD_CARD] + ST, "--reference-noise", "0", "positive number"),
+    ("study", [GOOD_CARD] + ST, "--reference-time", "-1", "positive number"),
+    ("study", [GOOD_CARD] + ST, "--reference-max-seconds", "0", "positive number"),
+    ("study", [GOOD_CARD] + ST, "--direct-spp", "0", "positive number"),
+    ("study", [GOOD_CARD] + ST, "--sweeps", "every", "every"),
+    ("sweep", ["fresnel", "-o", "{out}/s"], "--env", "{bad}/no_such_map.exr", "uses no environment map"),
+    ("sweep", ["refraction", "-o", "{out}/s"], "--env", "{bad}/wide_8x4.pfm", "uses no environment map"),
+    ("sweep", ["sh-ringing", "--quick", "-o", "{out}/s"], "--env", "{bad}/no_such_map.exr", "no such file"),
+    ("farm plan", [GOOD_CARD, "--spp", "8", "-o", "{out}/farm"], "--shards", "0", "positive number"),
+    ("farm plan", [GOOD_CARD, "--shards", "2", "-o", "{out}/farm"], "--spp", "0", "positive number"),
+    ("farm plan", [GOOD_CARD, "--spp", "4", "-o", "{out}/farm"], "--shards", "8", "between 1 and --spp"),
+    ("farm run", ["{bad}/no_plan.json"], "--jobs", "0", "positive number"),
+    ("farm run", ["{bad}/no_plan.json"], "--cpus-per-task", "0", "positive number"),
+    ("farm run", ["{bad}/no_plan.json"], "--engine", "kubernetes", "kubernetes"),
+]
+for command, others, option, value, words in OPTION_CASES:
+    case(f"{command} {option} {value}", command, others + [option, value], [option, words])
+case("merge_missing_part", "merge", ["{bad}/no_such_part.exr", "-o", "{out}/m.exr"], ["no_such_part.exr"])
+case("sweep_unknown", "sweep", ["spectral", "-o", "{out}/s"], ["spectral"])
+
+# options that the other choices leave unused: a warning, and the command runs
+UNUSED_CASES = [  # command, arguments, the option warned about
+    ("render", [GOOD_CARD, "--spp", "1", "--ao-distance", "2"] + R, "--ao-distance"),
+    ("approx", [GOOD_CARD, "--shininess", "8"] + A, "--shininess"),
+    ("approx", [GOOD_CARD, "--style", "toon", "--fresnel-power", "3"] + A, "--fresnel-power"),
+    ("approx", [GOOD_CARD, "--irradiance", "map", "--window", "hann"] + A, "--window"),
+    ("approx", [GOOD_CARD, "--fresnel", "exact", "--fresnel-power", "3"] + A, "--fresnel-power"),
+    ("approx", [GOOD_CARD, "--ao", "none", "--ao-rays", "16"] + A, "--ao-rays"),
+    ("approx", [GOOD_CARD, "--eta", "0.7", "--etas", "0.6,0.65,0.7"] + A, "--eta"),
+    ("irradiance", ["{bad}/wide_8x4.pfm", "--method", "convolve", "--window", "hann", "--size", "8x4"] + IRR,
+     "--window"),
+    ("compare", ["{bad}/small_8x4.pfm", "{bad}/small_8x4.pfm", "--colormap", "magma", "-o", "{out}/c.json"],
+     "--colormap"),
+]
+for command, args, option in UNUSED_CASES:
+    case(f"{command} unused {option}", command, args, ["warning: " + option, "ignored"], status="ok")
+
 # --- every command that reads a kind of file, with every bad file of that kind ----------------
 for name, expect in bad_gltfs:
     case("approx " + name, "approx", ["{bad}/" + name, "--env", "{bad}/wide_8x4.pfm"] + APPROX, expect)
@@ -472,8 +572,10 @@ for card_name, expect in bad_cards:  # the card's own film size: --width would o
     case("approx " + card_name, "approx", ["{bad}/" + card_name, "-o", "{out}/a.exr"], expect)
 for card_name, name, fmt, expect in bad_maps:
     case("approx " + card_name, "approx", ["{bad}/" + card_name] + APPROX, expect)
+    # a format that is no layout's name is refused as an option (the card's is read by the loader)
+    known = fmt in (None, "auto", "latlong", "cube", "angular")
     case("irradiance " + card_name, "irradiance",
-         ["{bad}/" + name] + (["--format", fmt] if fmt else []) + IRR, expect)
+         ["{bad}/" + name] + (["--format", fmt] if fmt else []) + IRR, expect if known else ["--format", fmt])
 # the maps that are bad as images (not only as a layout) against compare, as either image
 for name in ["nan_texel.pfm", "inf_texel.pfm", "huge_header.pfm", "truncated.exr", "not_an_image.exr",
              "exr_attribute_huge.exr", "no_such_map.exr"]:
