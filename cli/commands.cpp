@@ -231,22 +231,13 @@ void add_bake_ao(CLI::App& app) {
     bake->callback([] { iblab::bake_ao_command(input, output, o); });
 }
 
-// "0.65,0.67,0.69": three positive (finite) numbers.
+// "0.65,0.67,0.69": three numbers, each in --eta's range (the `positive` validator's).
 iblab::vec3 parse_etas(const std::string& text) {
     std::vector<std::string> items = iblab::split_list(text);
     iblab::vec3 e;
     bool ok = items.size() == 3;
-    for (size_t c = 0; ok && c < 3; ++c) {
-        size_t used = 0;
-        double value = 0;
-        try {
-            value = std::stod(items[c], &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        ok = used > 0 && used == items[c].size() && std::isfinite(float(value)) && float(value) > 0;
-        e[int(c)] = float(value);
-    }
+    for (size_t c = 0; ok && c < 3; ++c)
+        ok = positive(items[c]).empty() && CLI::detail::lexical_cast(items[c], e[int(c)]);
     if (!ok)
         throw iblab::error("--etas",
                            "expected three positive numbers, e.g. 0.65,0.67,0.69, not '" + text + "'");
