@@ -3,7 +3,7 @@
 
 BUILD   := build
 JOBS    := $(shell nproc)
-PACKAGES := cmake g++ make pkg-config libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev \
+PACKAGES := cmake g++ make pkg-config libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev \
             libtinygltf-dev libceres-dev libtbb-dev libgtest-dev libbenchmark-dev \
             libcli11-dev nlohmann-json3-dev libfmt-dev python3-matplotlib fonts-dejavu-core clang-format \
             chromium
@@ -24,8 +24,9 @@ DEMO_SIZE := --width 240 --height 180
 demo: build
 	$(BUILD)/iblab study scenes/default.json $(DEMO_SIZE) --reference-time 90 --direct-spp 16 -o out/demo
 
+# The tests in parallel, one per core (tests/CMakeLists.txt runs the few that need the machine alone).
 test: build format-check test-deps
-	cd $(BUILD) && ctest --output-on-failure --timeout 600
+	cd $(BUILD) && ctest --output-on-failure --timeout 600 -j $(JOBS)
 
 # The whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/),
 # stopping at the first report; run by .ci/run after `make test`. Leak checking is off. The options
@@ -37,7 +38,7 @@ test-sanitize: deps test-deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$(SANITIZE)" \
 	  -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE)"
 	$(SANITIZE_ENV) cmake --build build-asan -j $(JOBS) --target iblab iblab_tests
-	cd build-asan && $(SANITIZE_ENV) ctest --output-on-failure --timeout 3000
+	cd build-asan && $(SANITIZE_ENV) ctest --output-on-failure --timeout 3000 -j $(JOBS)
 
 # libFuzzer targets for the scene card, the glTF loader and the environment-map loader, built with
 # clang (build-fuzz/), each run FUZZ_SECONDS from the seeds of tests/bad/ and scenes/; new inputs

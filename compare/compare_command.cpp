@@ -235,7 +235,7 @@ compare_result run_compare(const compare_options& o) {
     metric_maps maps =
         ldr ? compute_ldr_metric_maps(t, g, *test.encoded, *truth.encoded) : compute_metric_maps(t, g);
     r.metrics = metrics_over(t, g, maps, r.mask);
-    // the largest difference in the mask, by OIIO's compare of both images zeroed outside it
+    // the largest difference in the mask, of both images zeroed outside it
     image t0 = t, g0 = g;
     for (size_t p = 0; p < r.mask.size(); ++p)
         if (!r.mask[p])

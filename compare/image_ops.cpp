@@ -1,8 +1,5 @@
 #include "compare/image_ops.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -10,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/openimageio_module.h"
 
 namespace iblab {
 
@@ -17,12 +15,6 @@ namespace {
 
 // fonts-dejavu-core, one of the packages the Makefile installs
 constexpr const char* font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-
-OIIO::ImageBuf wrap(const image& img) {
-    OIIO::ImageBuf buf(OIIO::ImageSpec(img.width, img.height, img.channels, OIIO::TypeDesc::FLOAT));
-    buf.set_pixels(buf.roi(), OIIO::TypeDesc::FLOAT, img.data.data());
-    return buf;
-}
 
 std::string lower(std::string s) {
     for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -104,10 +96,13 @@ ldr_image read_ldr_image(const std::string& path) {
 
 largest_difference compare_images(const image& a, const image& b) {
     IBLAB_CHECK(a.width == b.width && a.height == b.height && a.channels == b.channels);
-    // infinite thresholds: no value "fails", which would set the result's error flag
-    OIIO::ImageBufAlgo::CompareResults r = OIIO::ImageBufAlgo::compare(wrap(a), wrap(b), INFINITY, INFINITY);
-    IBLAB_CHECK(!r.error);
-    return {r.maxerror, r.maxx, r.maxy, r.maxc};
+    largest_difference largest;  // the first of equal differences, in rows, pixels, channels
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x)
+            for (int c = 0; c < a.channels; ++c)
+                if (float d = std::abs(a.at(x, y, c) - b.at(x, y, c)); double(d) > largest.value)
+                    largest = {double(d), x, y, c};
+    return largest;
 }
 
 void write_false_colour_png(const std::string& path, const image& values, const std::vector<uint8_t>& shown,
@@ -124,30 +119,34 @@ void write_false_colour_png(const std::string& path, const image& values, const 
             unit.at(x, y, 0) = std::clamp((values.at(x, y, 0) - lo) / range, 0.0f, 1.0f);
     for (int y = bar_y0; y <= bar_y1; ++y)
         for (int x = bar_x0; x <= bar_x1; ++x) unit.at(x, y, 0) = float(bar_y1 - y) / float(bar_y1 - bar_y0);
-    OIIO::ImageBuf rgb = OIIO::ImageBufAlgo::color_map(wrap(unit), 0, colour_map);
-    if (rgb.has_error()) throw error(path, "cannot colour-map (" + rgb.geterror() + ")");
+    const openimageio::module_functions& oiio = openimageio::module();
+    image rgb;
+    try {
+        rgb = oiio.colour_map(unit, colour_map);
+    } catch (const error& e) {
+        throw error(path, e.what());
+    }
     // grey where nothing is shown (masked out, or outside the map and the bar)
     const float grey[3] = {0.25f, 0.25f, 0.25f}, white[3] = {1, 1, 1};
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < w + bar_panel; ++x) {
             bool in_map = x < w && y < h && shown[size_t(y) * w + x];
             bool in_bar = x >= bar_x0 && x <= bar_x1 && y >= bar_y0 && y <= bar_y1;
-            if (!in_map && !in_bar) rgb.setpixel(x, y, grey);
+            if (!in_map && !in_bar)
+                for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = grey[c];
         }
     auto text = [&](int x, int y, const std::string& s) {
-        if (!OIIO::ImageBufAlgo::render_text(rgb, x, y, s, 12, font, white))
-            throw error(
-                path, fmt::format("cannot draw the colour bar's labels ({}; font {})", rgb.geterror(), font));
+        try {
+            oiio.draw_text(rgb, x, y, s, 12, font, white);
+        } catch (const error& e) {
+            throw error(path, e.what());
+        }
     };
     text(bar_x1 + 6, bar_y0 + 9, fmt::format("{:.3g}", hi));
     text(bar_x1 + 6, (bar_y0 + bar_y1) / 2 + 4, fmt::format("{:.3g}", (lo + hi) / 2));
     text(bar_x1 + 6, bar_y1, fmt::format("{:.3g}", lo));
     text(4, height - 6, caption);
-    rgb.specmod().attribute("ImageDescription", caption);
-    OIIO::ImageBuf bytes;
-    if (!OIIO::ImageBufAlgo::copy(bytes, rgb, OIIO::TypeDesc::UINT8) ||
-        !bytes.write(path, OIIO::TypeDesc::UINT8, "png"))
-        throw error(path, "cannot write PNG (" + bytes.geterror() + ")");
+    write_png(path, rgb, caption);
 }
 
 }  // namespace iblab

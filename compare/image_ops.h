@@ -1,6 +1,6 @@
-// What compare/ takes from OpenImageIO (the only file of compare that touches it): display-referred
-// (LDR) images decoded by their colour space (the file read by core/image.h), its image
-// comparison and its perceptually uniform colour maps.
+// Images as compare/ takes them: display-referred (LDR) files decoded by their colour space (the
+// file read by core/image.h), the largest difference of two images, and error maps in
+// OpenImageIO's perceptually uniform colour maps (through core/openimageio_module.h).
 #pragma once
 
 #include <array>
@@ -47,14 +47,14 @@ float srgb_from_linear(float linear);
 std::string describe_transfer(transfer_function t, double gamma);
 
 /// The largest absolute difference of two images of the same size and channels, and where
-/// (ImageBufAlgo::compare over every pixel and channel).
+/// (the first of equal ones, in rows, then pixels, then channels).
 struct largest_difference {
     double value = 0;
     int x = 0, y = 0, channel = 0;
 };
 largest_difference compare_images(const image& a, const image& b);
 
-/// A one-channel image in false colour (ImageBufAlgo::color_map, "inferno" or "magma") over
+/// A one-channel image in false colour (OpenImageIO's color_map, "inferno" or "magma") over
 /// [lo, hi], pixels where `shown` is 0 in grey, with a colour bar and its values on the right and
 /// `caption` beneath; written as an 8-bit PNG with the caption as its description. Throws
 /// iblab::error.

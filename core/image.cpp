@@ -1,12 +1,19 @@
 #include "core/image.h"
 
-#include <OpenImageIO/imageio.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfTileDescriptionAttribute.h>
 #include <fmt/core.h>
 #include <openexr.h>
+#include <png.h>
 
 #include <algorithm>
 #include <array>
-#include <cctype>
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +21,7 @@
 
 #include "core/error.h"
 #include "core/memory_limit.h"
+#include "core/openimageio_module.h"
 
 namespace iblab {
 
@@ -78,130 +86,192 @@ void check_exr_header(const std::string& path) {
     }
 }
 
-// The formats iblab reads (OpenImageIO's names): maps in OpenEXR, Radiance HDR and PFM, and the
-// display-referred images compare takes. The one the file's extension names is tried first, the
-// others by their first bytes; OpenImageIO left to itself tries each of its dozens of readers (a
-// corrupt .exr tried as a camera raw, a WebP, a DICOM ... took most of a bad map's time).
-constexpr std::array image_formats = {"openexr", "hdr", "pnm", "png", "jpeg", "tiff", "bmp"};
-constexpr const char* image_formats_text = "OpenEXR, Radiance HDR, PFM or PNM, PNG, JPEG, TIFF, BMP";
-
-std::unique_ptr<OIIO::ImageInput> open_known_format(const std::string& path) {
-    if (std::error_code ec; !std::filesystem::is_regular_file(path, ec))
-        throw error(path, std::filesystem::exists(path, ec) ? "not a file" : "no such file");
-    std::string extension = std::filesystem::path(path).extension().string();
-    if (!extension.empty()) extension.erase(0, 1);
-    for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-    static const auto extensions = OIIO::get_extension_map();
-    auto named = [&](const std::string& format) {
-        auto it = extensions.find(format);
-        return it != extensions.end() &&
-               std::find(it->second.begin(), it->second.end(), extension) != it->second.end();
-    };
-    std::vector<std::string> order;
-    for (const char* format : image_formats)
-        if (named(format))
-            order.insert(order.begin(), format);
-        else
-            order.push_back(format);
-    for (const std::string& format : order) {
-        std::unique_ptr<OIIO::ImageInput> input = OIIO::ImageInput::create(format, /*do_open=*/false);
-        if (!input || !input->valid_file(path)) continue;
-        OIIO::ImageSpec ignored;
-        if (!input->open(path, ignored)) {
-            std::string why = input->geterror();
-            throw error(path, "cannot read image (" + (why.empty() ? "truncated or corrupt" : why) + ")");
-        }
-        return input;
-    }
-    throw error(path, fmt::format("cannot read image (its bytes are none of the formats iblab reads: {})",
-                                  image_formats_text));
+bool starts_as_exr(const std::string& path) {
+    char magic[4] = {};
+    std::ifstream file(path, std::ios::binary);
+    return file.read(magic, 4) && std::memcmp(magic, "\x76\x2f\x31\x01", 4) == 0;
 }
 
-// Opens a file and checks what its header declares before anything is allocated for it.
-std::unique_ptr<OIIO::ImageInput> open_checked(const std::string& path) {
-    check_exr_header(path);
-    std::unique_ptr<OIIO::ImageInput> input = open_known_format(path);
-    const OIIO::ImageSpec& spec = input->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw error(path, "image has no pixels");
-    if (spec.depth > 1) throw error(path, fmt::format("is a volume ({} slices), not an image", spec.depth));
-    check_image_memory(path, spec.width, spec.height, spec.nchannels, 0);
+void check_is_file(const std::string& path) {
+    if (std::error_code ec; !std::filesystem::is_regular_file(path, ec))
+        throw error(path, std::filesystem::exists(path, ec) ? "not a file" : "no such file");
+}
+
+// --- OpenEXR -------------------------------------------------------------------------------------
+
+// An EXR part's channels in the order OpenImageIO presents them (and iblab always has): by layer
+// (the name up to its last dot, the beauty's empty layer first), within a layer R, G, B, Y, A, Z
+// and their long names first, then the rest by name. The file stores them by name (B, G, R).
+std::vector<std::string> channels_in_order(const Imf::ChannelList& list) {
+    static constexpr std::array special = {"R",    "Red",  "G",  "Green", "B",     "Blue", "Y",
+                                           "real", "imag", "A",  "Alpha", "AR",    "RA",   "AG",
+                                           "GA",   "AB",   "BA", "Z",     "Depth", "Zback"};
+    struct channel {
+        std::string name, layer, suffix;
+        size_t rank;
+    };
+    std::vector<channel> channels;
+    for (auto it = list.begin(); it != list.end(); ++it) {
+        channel c{it.name(), "", it.name(), special.size()};
+        if (size_t dot = c.name.find_last_of('.'); dot != std::string::npos)
+            c.layer = c.name.substr(0, dot + 1), c.suffix = c.name.substr(dot + 1);
+        for (size_t i = 0; i < special.size(); ++i)
+            if (strcasecmp(c.suffix.c_str(), special[i]) == 0) {
+                c.rank = i;
+                break;
+            }
+        channels.push_back(std::move(c));
+    }
+    std::sort(channels.begin(), channels.end(), [](const channel& a, const channel& b) {
+        return std::tie(a.layer, a.rank, a.suffix) < std::tie(b.layer, b.rank, b.suffix);
+    });
+    std::vector<std::string> names;
+    for (const channel& c : channels) names.push_back(c.name);
+    return names;
+}
+
+image_file_info exr_info(const Imf::Header& header) {
+    image_file_info info;
+    info.channel_names = channels_in_order(header.channels());
+    info.colour_space = "Linear";  // OpenEXR's convention, as OpenImageIO names it
+    bool all_half = true, all_uint = true;
+    for (auto it = header.channels().begin(); it != header.channels().end(); ++it)
+        all_half &= it.channel().type == Imf::HALF, all_uint &= it.channel().type == Imf::UINT;
+    info.bits_per_sample = all_half ? 16 : 32;
+    info.floating_point = !all_uint;
+    return info;
+}
+
+// f(), with what OpenEXR's C++ library says of a file it cannot read (its exception's words)
+// after `doing`.
+template <class F>
+auto exr_call(const std::string& path, const char* doing, F&& f) {
+    try {
+        return f();
+    } catch (const error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw error(path, std::string(doing) + e.what() + ")");
+    }
+}
+
+void check_exr_channels(const std::string& path, const Imf::Header& header) {
+    if (header.hasType() && header.type().find("deep") != std::string::npos)
+        throw error(path, "cannot read image (a deep OpenEXR image, not one of pixels)");
+    for (auto it = header.channels().begin(); it != header.channels().end(); ++it)
+        if (it.channel().xSampling != 1 || it.channel().ySampling != 1)
+            throw error(path, fmt::format("cannot read image (Subsampled channels are not supported (channel "
+                                          "\"{}\" has sampling {},{}).)",
+                                          it.name(), it.channel().xSampling, it.channel().ySampling));
+}
+
+// The first part of an EXR file (as OpenImageIO reads it): its data window, every channel as
+// float, in channels_in_order. Integer (UINT) channels are mapped to [0, 1].
+image read_exr(const std::string& path, image_file_info* info) {
+    auto file = exr_call(path, "cannot read image (OpenEXR exception: ", [&] {
+        return std::make_unique<Imf::InputFile>(path.c_str());
+    });
+    const Imf::Header& header = file->header();
+    check_exr_channels(path, header);
+    const Imath::Box2i window = header.dataWindow();
+    image result;
+    result.width = window.max.x - window.min.x + 1, result.height = window.max.y - window.min.y + 1;
+    const std::vector<std::string> names = channels_in_order(header.channels());
+    result.channels = int(names.size());
+    if (result.width <= 0 || result.height <= 0 || result.channels <= 0)
+        throw error(path, "image has no pixels");
+    check_image_memory(path, result.width, result.height, result.channels, 0);
+    bool any_uint = false;
+    for (const std::string& name : names)
+        any_uint |= header.channels().find(name).channel().type == Imf::UINT;
+    // Read in bands of about 1 MB (whole rows of tiles) into an image with room for 16 floats a
+    // byte of the file (maps hold 1 to 4) that grows past that as it is read: a file that declares
+    // more pixels than it holds fails before they are allocated.
+    const size_t row_values = size_t(result.width) * size_t(result.channels);
+    int band = int(std::clamp<size_t>((size_t(1) << 18) / row_values, 1, size_t(result.height)));
+    if (header.hasTileDescription()) {
+        int tile = int(header.tileDescription().ySize);
+        band = std::max(1, band / tile) * tile;
+    }
+    std::error_code ec;
+    size_t file_floats = 16 * size_t(std::filesystem::file_size(path, ec));
+    result.data.reserve(
+        std::min(row_values * size_t(result.height), std::max(file_floats, size_t(band) * row_values)));
+    std::vector<uint32_t> integers(any_uint ? size_t(band) * row_values : 0);
+    const size_t pixel_bytes = sizeof(float) * size_t(result.channels),
+                 row_bytes = pixel_bytes * result.width;
+    for (int y = 0; y < result.height; y += band) {
+        int rows = std::min(band, result.height - y), y0 = window.min.y + y;
+        size_t at = result.data.size();
+        result.data.resize(at + size_t(rows) * row_values);
+        Imf::FrameBuffer frame;
+        for (size_t c = 0; c < names.size(); ++c) {
+            bool uint = header.channels().find(names[c]).channel().type == Imf::UINT;
+            char* base = uint ? reinterpret_cast<char*>(integers.data() + c)
+                              : reinterpret_cast<char*>(result.data.data() + at + c);
+            frame.insert(names[c],
+                         Imf::Slice::Make(uint ? Imf::UINT : Imf::FLOAT, base, Imath::V2i(window.min.x, y0),
+                                          result.width, rows, pixel_bytes, row_bytes));
+        }
+        exr_call(path, "cannot decode image (Failed OpenEXR read: ", [&] {
+            file->setFrameBuffer(frame);
+            file->readPixels(y0, y0 + rows - 1);
+        });
+        if (any_uint)
+            for (size_t c = 0; c < names.size(); ++c)
+                if (header.channels().find(names[c]).channel().type == Imf::UINT)
+                    for (size_t v = c; v < size_t(rows) * row_values; v += size_t(result.channels))
+                        result.data[at + v] = float(double(integers[v]) / 4294967295.0);
+    }
+    result.data.shrink_to_fit();  // the image outgrew its room
+    if (info) *info = exr_info(header);
+    return result;
+}
+
+// --- through OpenImageIO's module ----------------------------------------------------------------
+
+// Opens a file of another format and checks what its header declares before anything is allocated.
+std::unique_ptr<openimageio::image_file> open_other_format(const std::string& path) {
+    std::unique_ptr<openimageio::image_file> file = openimageio::module().open(path);
+    const openimageio::file_header& h = file->header();
+    if (h.width <= 0 || h.height <= 0 || h.channels <= 0) throw error(path, "image has no pixels");
+    if (h.depth > 1) throw error(path, fmt::format("is a volume ({} slices), not an image", h.depth));
+    check_image_memory(path, h.width, h.height, h.channels, 0);
     // an uncompressed format holds every pixel in the file (at least a bit a channel: PBM); a
     // header that declares more is refused before allocating (a 48-byte PFM declaring 8000x4000
     // took 20 s and 400 MB to fail under ASan)
     std::error_code ec;
     double file_bits = double(std::filesystem::file_size(path, ec)) * 8;
-    if (std::string(input->format_name()) == "pnm" && !ec &&
-        file_bits < double(spec.width) * double(spec.height) * double(spec.nchannels))
+    if (h.format == "pnm" && !ec && file_bits < double(h.width) * double(h.height) * double(h.channels))
         throw error(path, fmt::format("the file is too short for the {}x{} pixels its header declares",
-                                      spec.width, spec.height));
-    return input;
-}
-
-image_file_info info_of(const OIIO::ImageSpec& spec) {
-    image_file_info info;
-    info.channel_names = spec.channelnames;
-    info.colour_space = spec.get_string_attribute("oiio:ColorSpace");
-    info.bits_per_sample = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size()) * 8);
-    auto base = OIIO::TypeDesc::BASETYPE(spec.format.basetype);
-    info.floating_point =
-        base == OIIO::TypeDesc::FLOAT || base == OIIO::TypeDesc::HALF || base == OIIO::TypeDesc::DOUBLE;
-    return info;
+                                      h.width, h.height));
+    return file;
 }
 
 }  // namespace
 
 image_file_info read_image_info(const std::string& path) {
-    return info_of(open_checked(path)->spec());
+    check_is_file(path);
+    if (starts_as_exr(path)) {
+        check_exr_header(path);
+        auto file = exr_call(path, "cannot read image (OpenEXR exception: ", [&] {
+            return std::make_unique<Imf::InputFile>(path.c_str());
+        });
+        check_exr_channels(path, file->header());
+        return exr_info(file->header());
+    }
+    return open_other_format(path)->header().info;
 }
 
 image read_image(const std::string& path, image_file_info* info) {
-    auto input = open_checked(path);
-    const OIIO::ImageSpec& spec = input->spec();
-    auto decode_failed = [&] {
-        std::string why = input->geterror();
-        return error(path, "cannot decode image (" + (why.empty() ? "truncated or corrupt" : why) + ")");
-    };
-    image result;
-    result.width = spec.width, result.height = spec.height, result.channels = spec.nchannels;
-    const size_t row_values = size_t(spec.width) * size_t(spec.nchannels);
-    if (!spec.channelformats.empty()) {  // channels of different types: OpenImageIO converts
-        result.data.resize(row_values * size_t(spec.height));
-        if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, result.data.data()))
-            throw decode_failed();
-    } else {
-        // Read as the file stores it (TypeDesc::UNKNOWN) and convert here: OIIO 2.4 given any type,
-        // even the file's own, allocates 64 MB per read whatever the image's size (66 ms for an 8x4
-        // PFM under ASan, against 0.07 ms). Read in bands of about 1 MB (whole rows of tiles) into an
-        // image with room for 16 floats a byte of the file (maps hold 1 to 4) that grows past that as
-        // it is read: a file that declares more pixels than it holds fails before they are allocated.
-        const size_t row_bytes = spec.scanline_bytes(true);
-        int band = int(std::clamp<size_t>((size_t(1) << 20) / row_bytes, 1, size_t(spec.height)));
-        if (spec.tile_width > 0) band = std::max(1, band / spec.tile_height) * spec.tile_height;
-        std::unique_ptr<unsigned char[]> native(new unsigned char[size_t(band) * row_bytes]);  // not cleared
-        std::error_code ec;
-        size_t file_floats = 16 * size_t(std::filesystem::file_size(path, ec));
-        result.data.reserve(
-            std::min(row_values * size_t(spec.height), std::max(file_floats, size_t(band) * row_values)));
-        for (int y = 0; y < spec.height; y += band) {
-            int rows = std::min(band, spec.height - y), y0 = spec.y + y;
-            bool read =
-                spec.tile_width > 0
-                    ? input->read_tiles(0, 0, spec.x, spec.x + spec.width, y0, y0 + rows, spec.z, spec.z + 1,
-                                        0, spec.nchannels, OIIO::TypeDesc::UNKNOWN, native.get())
-                    : input->read_scanlines(0, 0, y0, y0 + rows, spec.z, 0, spec.nchannels,
-                                            OIIO::TypeDesc::UNKNOWN, native.get());
-            if (!read) throw decode_failed();
-            size_t at = result.data.size();
-            result.data.resize(at + size_t(rows) * row_values);
-            for (size_t r = 0; r < size_t(rows); ++r)  // by rows: a count is an int
-                if (!OIIO::convert_pixel_values(spec.format, native.get() + r * row_bytes,
-                                                OIIO::TypeDesc::FLOAT,
-                                                result.data.data() + at + r * row_values, int(row_values)))
-                    throw decode_failed();
-        }
-        result.data.shrink_to_fit();  // the image outgrew its room
+    check_is_file(path);
+    if (starts_as_exr(path)) {
+        check_exr_header(path);
+        return read_exr(path, info);
     }
-    if (info) *info = info_of(spec);
+    std::unique_ptr<openimageio::image_file> file = open_other_format(path);
+    image result = file->read_pixels();
+    if (info) *info = file->header().info;
     return result;
 }
 
@@ -226,49 +296,80 @@ std::optional<image> read_layer(const std::string& path, const std::string& name
 
 void write_exr(const std::string& path, const std::vector<image_layer>& layers) {
     IBLAB_CHECK(!layers.empty());
-    int width = layers[0].pixels->width, height = layers[0].pixels->height;
-    std::vector<std::string> names;
-    for (const image_layer& layer : layers) {
-        IBLAB_CHECK(layer.pixels->width == width && layer.pixels->height == height);
-        std::string prefix = layer.name.empty() ? "" : layer.name + ".";
-        if (layer.pixels->channels == 1) {
-            names.push_back(prefix + "Y");
-        } else {
-            IBLAB_CHECK(layer.pixels->channels == 3);
-            for (const char* c : {"R", "G", "B"}) names.push_back(prefix + c);
-        }
-    }
-    // Interleave every layer's channels into one buffer.
-    int total = int(names.size());
-    std::vector<float> pixels(size_t(width) * height * total);
-    for (size_t p = 0; p < size_t(width) * height; ++p) {
-        int offset = 0;
+    const int width = layers[0].pixels->width, height = layers[0].pixels->height;
+    try {
+        Imf::Header header(width, height);
+        header.compression() = Imf::ZIP_COMPRESSION;
+        Imf::FrameBuffer frame;
         for (const image_layer& layer : layers) {
-            int c = layer.pixels->channels;
-            for (int k = 0; k < c; ++k) pixels[p * total + offset + k] = layer.pixels->data[p * c + k];
-            offset += c;
+            const image& pixels = *layer.pixels;
+            IBLAB_CHECK(pixels.width == width && pixels.height == height);
+            IBLAB_CHECK(pixels.channels == 1 || pixels.channels == 3);
+            std::string prefix = layer.name.empty() ? "" : layer.name + ".";
+            std::vector<std::string> names{prefix + "Y"};
+            if (pixels.channels == 3) names = {prefix + "R", prefix + "G", prefix + "B"};
+            const size_t pixel_bytes = sizeof(float) * size_t(pixels.channels);
+            for (size_t c = 0; c < names.size(); ++c) {
+                header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+                frame.insert(names[c], Imf::Slice(Imf::FLOAT, (char*)(pixels.data.data() + c), pixel_bytes,
+                                                  pixel_bytes * size_t(width)));
+            }
         }
+        Imf::OutputFile file(path.c_str(), header);
+        file.setFrameBuffer(frame);
+        file.writePixels(height);
+    } catch (const std::exception& e) {
+        throw error(path, std::string("cannot write EXR (") + e.what() + ")");
     }
-    OIIO::ImageSpec spec(width, height, total, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = names;
-    spec.attribute("compression", "zip");
-    auto output = OIIO::ImageOutput::create("openexr");
-    if (!output || !output->open(path, spec))
-        throw error(path, "cannot write EXR (" + OIIO::geterror() + ")");
-    if (!output->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !output->close())
-        throw error(path, "cannot write EXR (" + output->geterror() + ")");
 }
+
+namespace {
+
+// libpng reports an error by calling this, which returns to the setjmp in write_png with the
+// message kept in its error pointer (a std::string).
+[[noreturn]] void png_failed(png_structp png, png_const_charp message) {
+    *static_cast<std::string*>(png_get_error_ptr(png)) = message ? message : "unknown error";
+    png_longjmp(png, 1);
+}
+
+}  // namespace
 
 void write_png(const std::string& path, const image& rgb, const std::string& description) {
     IBLAB_CHECK(rgb.channels == 3);
-    OIIO::ImageSpec spec(rgb.width, rgb.height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("ImageDescription", description);
-    auto output = OIIO::ImageOutput::create("png");
-    if (!output || !output->open(path, spec))
-        throw error(path, "cannot write PNG (" + OIIO::geterror() + ")");
-    // OIIO converts float in [0, 1] to 8 bits with rounding.
-    if (!output->write_image(OIIO::TypeDesc::FLOAT, rgb.data.data()) || !output->close())
-        throw error(path, "cannot write PNG (" + output->geterror() + ")");
+    // float to 8 bits as OpenImageIO converts: v * 255 rounded half away from zero, clamped
+    std::vector<png_byte> bytes(rgb.data.size());
+    for (size_t i = 0; i < bytes.size(); ++i) {
+        float s = rgb.data[i] * 255.0f;
+        s += s < 0 ? -0.5f : 0.5f;
+        bytes[i] = png_byte(std::clamp(s, 0.0f, 255.0f));
+    }
+    std::vector<png_bytep> rows(size_t(rgb.height));
+    for (size_t y = 0; y < rows.size(); ++y) rows[y] = bytes.data() + y * size_t(rgb.width) * 3;
+    std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "wb"), std::fclose);
+    if (!file) throw error(path, std::string("cannot write PNG (") + std::strerror(errno) + ")");
+    std::string why;
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &why, png_failed, nullptr);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    png_text text{};
+    text.compression = PNG_TEXT_COMPRESSION_NONE;
+    text.key = const_cast<char*>("Description");
+    text.text = const_cast<char*>(description.c_str());
+    // nothing below the setjmp has a destructor: libpng's error returns here by longjmp
+    volatile bool written = false;
+    if (png && info && setjmp(png_jmpbuf(png)) == 0) {
+        png_init_io(png, file.get());
+        png_set_IHDR(png, info, png_uint_32(rgb.width), png_uint_32(rgb.height), 8, PNG_COLOR_TYPE_RGB,
+                     PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+        png_set_text(png, info, &text, 1);
+        png_write_info(png, info);
+        png_write_image(png, rows.data());
+        png_write_end(png, nullptr);
+        written = true;
+    }
+    if (!png || !info) why = "out of memory";
+    png_destroy_write_struct(&png, &info);
+    if (std::fclose(file.release()) != 0 && why.empty()) why = std::strerror(errno);
+    if (!written || !why.empty()) throw error(path, "cannot write PNG (" + why + ")");
 }
 
 }  // namespace iblab

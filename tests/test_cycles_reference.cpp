@@ -11,7 +11,6 @@
 //   colours and the texture transform iblab ignores, ignored (the importer applies both).
 // - Tinted glass: the refraction tinted, not the reflection.
 // Skipped without Blender (make bench-deps installs Debian's).
-#include <OpenImageIO/imageio.h>
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 
@@ -141,10 +140,9 @@ void write_textured_scene(const temp_dir& dir) {
         for (int x = 0; x < side; ++x)
             for (int v : {40 + 200 * ((x / 4 + y / 4) % 2), 255 * x / (side - 1), 255 * y / (side - 1)})
                 texels.push_back(uint8_t(v));
-    auto png = OIIO::ImageOutput::create(dir.file("checker.png"));
-    ASSERT_TRUE(png &&
-                png->open(dir.file("checker.png"), OIIO::ImageSpec(side, side, 3, OIIO::TypeDesc::UINT8)));
-    ASSERT_TRUE(png->write_image(OIIO::TypeDesc::UINT8, texels.data()) && png->close());
+    image checker(side, side, 3);
+    for (size_t i = 0; i < texels.size(); ++i) checker.data[i] = float(texels[i]) / 255;  // back exactly
+    write_png(dir.file("checker.png"), checker, "a checker texture");
 
     const float positions[8][3] = {{-2, 0, -2},         {2, 0, -2},           {2, 0, 2},
                                    {-2, 0, 2},          {-0.8f, 0.2f, -0.5f}, {0.8f, 0.2f, -0.5f},

@@ -9,6 +9,7 @@
 #include <map>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -114,7 +115,7 @@ std::set<std::string> files_matching(const std::regex& pattern) {
     return found;
 }
 
-TEST(layout, embree_behind_one_file_ceres_in_one_folder_processes_started_by_one_file) {
+TEST(layout, embree_openimageio_behind_one_file_ceres_in_one_folder_processes_started_by_one_file) {
     // the words are split so that this file does not match itself
     const std::string include = "#include <";
     EXPECT_EQ(files_matching(std::regex(include + "embree3/")), std::set<std::string>{"renderer/bvh.cpp"});
@@ -124,6 +125,16 @@ TEST(layout, embree_behind_one_file_ceres_in_one_folder_processes_started_by_one
         if (part != "fit") {
             EXPECT_EQ(read_text(root / part / "CMakeLists.txt").find("Ceres"), std::string::npos) << part;
         }
+    }
+    EXPECT_EQ(files_matching(std::regex(include + "OpenImageIO/")),
+              std::set<std::string>{"core/openimageio_module.cpp"});
+    for (const std::string& part : parts_top_to_bottom()) {
+        std::istringstream cmake(read_text(root / part / "CMakeLists.txt"));
+        for (std::string line; std::getline(cmake, line);)
+            if (line.find("OpenImageIO::") != std::string::npos) {
+                EXPECT_TRUE(part == "core" && line.rfind("target_link_libraries(iblab_openimageio ", 0) == 0)
+                    << part << "/CMakeLists.txt: " << line << ": only the module links OpenImageIO";
+            }
     }
     std::string starts = std::string("\\b(posix_") + "spawnp?|fork|popen|system|exec[lv]p?e?)\\s*\\(";
     EXPECT_EQ(files_matching(std::regex(starts)), std::set<std::string>{"core/process.cpp"});

@@ -1,10 +1,18 @@
 // Loading scenes: glTF through tinygltf (transforms, indices, normals, materials, cameras,
 // lights), the scene card, and bad input: one clear line naming the file, a non-zero exit,
 // no partial output.
-#include <OpenImageIO/imageio.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfMultiPartOutputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfOutputPart.h>
+#include <OpenEXR/ImfPartType.h>
+#include <OpenEXR/ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -323,23 +331,31 @@ TEST(bad_input, exr_attribute_larger_than_the_file) {
     expect_clean_failure({"render", std::string(IBLAB_SCENES) + "/default.glb", "--env", dir.file("a.exr")},
                          "Invalid size 1073741824", dir);
 
-    // two parts, each with its own header (OpenImageIO writes them as a multi-part file)
+    // two parts, each with its own header: the first is read
     std::string multi = dir.file("two.exr");
     {
-        auto out = OIIO::ImageOutput::create(multi);
-        ASSERT_TRUE(out && out->supports("multiimage"));
-        OIIO::ImageSpec specs[2] = {OIIO::ImageSpec(8, 4, 3, OIIO::TypeDesc::FLOAT),
-                                    OIIO::ImageSpec(2, 2, 1, OIIO::TypeDesc::HALF)};
-        specs[0].attribute("oiio:subimagename", "first");
-        specs[1].attribute("oiio:subimagename", "second");
-        specs[1].full_width = 8;  // the parts of a file share a display window
-        specs[1].full_height = 4;
-        ASSERT_TRUE(out->open(multi, 2, specs)) << out->geterror();
-        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, env.data.data()));
-        std::vector<float> small(4, 0.5f);
-        ASSERT_TRUE(out->open(multi, specs[1], OIIO::ImageOutput::AppendSubimage));
-        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, small.data()));
-        ASSERT_TRUE(out->close());
+        Imf::Header headers[2] = {Imf::Header(8, 4),
+                                  Imf::Header(Imath::Box2i({0, 0}, {7, 3}), Imath::Box2i({0, 0}, {1, 1}))};
+        const char* names[2] = {"first", "second"};
+        for (int p = 0; p < 2; ++p) {
+            headers[p].setName(names[p]);
+            headers[p].setType(Imf::SCANLINEIMAGE);
+        }
+        for (const char* c : {"R", "G", "B"}) headers[0].channels().insert(c, Imf::Channel(Imf::FLOAT));
+        headers[1].channels().insert("Y", Imf::Channel(Imf::HALF));
+        Imf::MultiPartOutputFile out(multi.c_str(), headers, 2);
+        Imf::FrameBuffer first, second;
+        for (int c = 0; c < 3; ++c)
+            first.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::FLOAT, (char*)(env.data.data() + c),
+                                                              3 * sizeof(float), 3 * sizeof(float) * 8));
+        std::vector<Imath::half> small(4, Imath::half(0.5f));
+        second.insert(
+            "Y", Imf::Slice(Imf::HALF, (char*)small.data(), sizeof(Imath::half), 2 * sizeof(Imath::half)));
+        Imf::OutputPart part0(out, 0), part1(out, 1);
+        part0.setFrameBuffer(first);
+        part0.writePixels(4);
+        part1.setFrameBuffer(second);
+        part1.writePixels(2);
     }
     EXPECT_EQ(read_image(multi).at(1, 1, 0), 2);
     set_exr_attribute_size(multi, "compression", "compression", 1 << 30, 1);  // the second part's
@@ -369,11 +385,18 @@ TEST(image, bands_of_scanlines_and_of_tiles_read_back_exactly) {
         for (int x = 0; x < tiled.width; ++x)
             for (int c = 0; c < 3; ++c) tiled.at(x, y, c) = value(x, y, c);
     {
-        auto out = OIIO::ImageOutput::create(dir.file("tiled.exr"));
-        OIIO::ImageSpec spec(tiled.width, tiled.height, 3, OIIO::TypeDesc::HALF);
-        spec.tile_width = spec.tile_height = 16;
-        ASSERT_TRUE(out->open(dir.file("tiled.exr"), spec) &&
-                    out->write_image(OIIO::TypeDesc::FLOAT, tiled.data.data()) && out->close());
+        Imf::Header header(tiled.width, tiled.height);
+        for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::HALF));
+        header.setTileDescription(Imf::TileDescription(16, 16, Imf::ONE_LEVEL));
+        Imf::TiledOutputFile out(dir.file("tiled.exr").c_str(), header);
+        std::vector<Imath::half> halves(tiled.data.begin(), tiled.data.end());
+        Imf::FrameBuffer frame;
+        for (int c = 0; c < 3; ++c)
+            frame.insert(std::string(1, "RGB"[c]),
+                         Imf::Slice(Imf::HALF, (char*)(halves.data() + c), 3 * sizeof(Imath::half),
+                                    3 * sizeof(Imath::half) * size_t(tiled.width)));
+        out.setFrameBuffer(frame);
+        out.writeTiles(0, out.numXTiles() - 1, 0, out.numYTiles() - 1);
     }
     image_file_info info;
     image back = read_image(dir.file("tiled.exr"), &info);
@@ -388,6 +411,69 @@ TEST(image, bands_of_scanlines_and_of_tiles_read_back_exactly) {
     EXPECT_FALSE(info.floating_point);
     EXPECT_EQ(png.at(4, 2, 1), 1);
     EXPECT_EQ(png.at(3, 2, 1), 0);
+}
+
+// An EXR's channels come back in the order OpenImageIO gives them (the file stores them by name):
+// by layer, the beauty's first; in a layer R, G, B, Y, A, Z and their long names first, then the
+// rest by name. An integer (UINT) channel is mapped to [0, 1] as OpenImageIO maps it.
+TEST(image, exr_channels_in_openimageio_order_integers_mapped_to_unit) {
+    temp_dir dir;
+    const std::vector<std::string> stored = {"A",     "B",         "G",         "R",         "Z",
+                                             "u",     "diffuse.B", "diffuse.G", "diffuse.R", "diffuse.x",
+                                             "a.Red", "a.Alpha",   "n.Y"};
+    Imf::Header header(2, 1);
+    for (const std::string& name : stored)
+        header.channels().insert(name, Imf::Channel(name == "u" ? Imf::UINT : Imf::FLOAT));
+    std::vector<float> values(stored.size() * 2);
+    const uint32_t integers[2] = {4294967295u, 1u << 31};
+    Imf::FrameBuffer frame;
+    for (size_t c = 0; c < stored.size(); ++c) {
+        values[c] = float(c), values[stored.size() + c] = float(c) + 0.5f;
+        frame.insert(stored[c], stored[c] == "u" ? Imf::Slice(Imf::UINT, (char*)integers, sizeof(uint32_t), 0)
+                                                 : Imf::Slice(Imf::FLOAT, (char*)(values.data() + c),
+                                                              stored.size() * sizeof(float), 0));
+    }
+    {
+        Imf::OutputFile out(dir.file("order.exr").c_str(), header);
+        out.setFrameBuffer(frame);
+        out.writePixels(1);
+    }
+    image_file_info info;
+    image back = read_image(dir.file("order.exr"), &info);
+    const std::vector<std::string> expected = {"R",         "G",         "B",       "A",         "Z",
+                                               "u",         "a.Red",     "a.Alpha", "diffuse.R", "diffuse.G",
+                                               "diffuse.B", "diffuse.x", "n.Y"};
+    EXPECT_EQ(info.channel_names, expected);
+    EXPECT_TRUE(info.floating_point);
+    EXPECT_EQ(info.bits_per_sample, 32);
+    EXPECT_EQ(info.colour_space, "Linear");
+    ASSERT_EQ(back.channels, int(expected.size()));
+    for (size_t c = 0; c < expected.size(); ++c) {
+        if (expected[c] == "u") continue;
+        size_t in_file = size_t(std::find(stored.begin(), stored.end(), expected[c]) - stored.begin());
+        EXPECT_EQ(back.at(0, 0, int(c)), float(in_file)) << expected[c];
+        EXPECT_EQ(back.at(1, 0, int(c)), float(in_file) + 0.5f) << expected[c];
+    }
+    EXPECT_EQ(back.at(0, 0, 5), 1.0f);
+    EXPECT_FLOAT_EQ(back.at(1, 0, 5), 0.5f);
+}
+
+// write_png rounds as OpenImageIO did: v * 255 rounded half up, clamped to [0, 255]; the file reads
+// back (through OpenImageIO) as those bytes over 255.
+TEST(image, png_bytes_are_rounded_and_clamped) {
+    temp_dir dir;
+    const float values[] = {-1, 0, 0.4f / 255, 0.6f / 255, 127.49f / 255, 127.51f / 255, 1, 2, 254.5f / 255};
+    const int bytes[] = {0, 0, 0, 1, 127, 128, 255, 255, 255};
+    image rgb(3, 3, 3);
+    for (int i = 0; i < 9; ++i)
+        for (int c = 0; c < 3; ++c) rgb.data[size_t(i) * 3 + size_t(c)] = values[i];
+    write_png(dir.file("r.png"), rgb, "rounding");
+    image_file_info info;
+    image back = read_image(dir.file("r.png"), &info);
+    EXPECT_FALSE(info.floating_point);
+    EXPECT_EQ(info.bits_per_sample, 8);
+    ASSERT_EQ(back.data.size(), rgb.data.size());
+    for (int i = 0; i < 9; ++i) EXPECT_FLOAT_EQ(back.data[size_t(i) * 3], float(bytes[i]) / 255) << values[i];
 }
 
 // IBLAB_MEMORY_LIMIT_MB lowers the limit below the machine's memory (a shared node's share), and a
