@@ -15,7 +15,7 @@ PACKAGES += slurm-wlm munge
 # registry into tools/gltf_validator/node_modules (ignored by git; pinned by its package-lock.json).
 TEST_PACKAGES := nodejs npm
 
-.PHONY: demo test build deps test-deps bench bench-deps format-check mutants clean test-sanitize fuzz
+.PHONY: demo test build configure deps test-deps bench bench-deps format-check mutants clean test-sanitize fuzz
 
 # The main job: the study of the default scene (the ground truth in two halves, every approximation
 # that applies, the error taken apart, the cheapest within budget) into out/demo/. The ground truth
@@ -24,8 +24,10 @@ DEMO_SIZE := --width 240 --height 180
 demo: build
 	$(BUILD)/iblab study scenes/default.json $(DEMO_SIZE) --reference-time 90 --direct-spp 16 -o out/demo
 
-# The tests in parallel, one per core (tests/CMakeLists.txt runs the few that need the machine alone).
-test: build format-check test-deps
+# The tests in parallel, one per core (tests/CMakeLists.txt runs the few that need the machine
+# alone). Only what they run is built (iblab and the test program), not the benchmarks.
+test: configure format-check test-deps
+	cmake --build $(BUILD) -j $(JOBS) --target iblab iblab_tests
 	cd $(BUILD) && ctest --output-on-failure --timeout 600 -j $(JOBS)
 
 # The whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/),
@@ -89,9 +91,11 @@ BENCH_PACKAGES := blender
 bench-deps:
 	-@$(MAKE) --no-print-directory deps PACKAGES="$(BENCH_PACKAGES)"
 
-build: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+build: configure
 	cmake --build $(BUILD) -j $(JOBS)
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 
 # Install only what is missing, after an apt-get update.
 deps:

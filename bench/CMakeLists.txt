@@ -9,5 +9,7 @@ endforeach()
 add_executable(bench_cycles bench_cycles.cpp)
 target_link_libraries(bench_cycles PRIVATE iblab_compare benchmark::benchmark TBB::tbb)
 target_compile_definitions(bench_cycles PRIVATE IBLAB_SCENES="${PROJECT_SOURCE_DIR}/scenes"
-  IBLAB_BUILD_DIR="${PROJECT_BINARY_DIR}" IBLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  IBLAB_BUILD_DIR="${PROJECT_BINARY_DIR}" IBLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  IBLAB_BINARY="$<TARGET_FILE:iblab>")
+add_dependencies(bench_cycles iblab)
 set_target_properties(bench_cycles PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -20,10 +20,14 @@
 //   given with it taken out.
 // Seconds: iblab's BVH build and render call (environment sampler, every sample); Cycles' render
 // call (scene sync, BVH, the world's importance map, every sample). Neither counts loading the
-// scene or writing the image. Both use every core. On a shared machine the wall time depends on
-// what else runs; the CPU time (user + system of every thread, getrusage for iblab, the script's
-// time.process_time() for Cycles) much less, so the efficiency is given by both. The last line of each scene
-// takes the fixed setup out: the seconds per sample from the 256 and 64 spp times, what a long render pays.
+// scene or writing the image. Both use every core. Beside them, the whole command as a user runs
+// it, by its wall time from start to exit: `iblab render CARD ... -o OUT.exr` (start-up, loading
+// the card, glTF and map, BVH, render, writing the EXR and its preview) and Blender running
+// tools/cycles_reference.py (Blender's start-up, the glTF import, the render, writing the EXR). On a shared
+// machine the wall time depends on what else runs; the CPU time (user + system of every thread, getrusage for
+// iblab, the script's time.process_time() for Cycles) much less, so the efficiency is given by both. The last
+// line of each scene takes the fixed setup out: the seconds per sample from the 256 and 64 spp times, what a
+// long render pays.
 //
 // Without Blender (BLENDER=PATH, or `blender` on PATH) it says so in one line and exits 0.
 // Environment: BENCH_CYCLES_SIZE=WxH (160x120), BENCH_CYCLES_REF_SPP (4096),
@@ -47,6 +51,8 @@
 #include "bench/efficiency.h"
 #include "compare/noise_floor.h"
 #include "core/error.h"
+#include "core/image.h"
+#include "core/process.h"
 #include "renderer/render.h"
 #include "renderer/render_command.h"
 
@@ -82,8 +88,9 @@ std::string load_average() {
 
 struct timed_render {
     image beauty;
-    double seconds = 0;      // wall
-    double cpu_seconds = 0;  // user + system, every thread: what the render asked of the machine
+    double seconds = 0;          // wall
+    double cpu_seconds = 0;      // user + system, every thread: what the render asked of the machine
+    double command_seconds = 0;  // the whole command's wall time (Cycles': Blender's)
 };
 
 // This process's CPU time so far, every thread.
@@ -119,14 +126,46 @@ timed_render render_cycles(const settings& set, const std::string& card, integra
         "--spp",   std::to_string(spp),       "--seed",   std::to_string(seed),
         "-o",      output.string(),           "--stats",  stats.string()};
     if (integrator == integrator_type::direct) arguments.push_back("--direct");
-    if (bench::run_cycles_reference(set.blender, card, arguments, log.string()) != 0)
+    auto start = stopwatch_clock::now();
+    int status = bench::run_cycles_reference(set.blender, card, arguments, log.string());
+    double command_seconds = seconds_since(start);
+    if (status != 0)
         throw error(
             card, fmt::format("Blender failed rendering {} (its output: {})", output.string(), log.string()));
     nlohmann::json j = nlohmann::json::parse(std::ifstream(stats));
     std::optional<image> beauty = read_layer(output.string(), "");
     if (!beauty || beauty->channels != 3) throw error(output.string(), "no RGB image in Cycles' output");
     return {std::move(*beauty), j.at("render_seconds").get<double>(),
-            j.at("render_cpu_seconds").get<double>()};
+            j.at("render_cpu_seconds").get<double>(), command_seconds};
+}
+
+// `iblab render` as a user runs it, timed from start to exit; its image must be the library's.
+double iblab_command_seconds(const std::string& card, const settings& set, integrator_type integrator,
+                             int spp, uint64_t seed, const fs::path& output, const image& same_as) {
+    std::vector<std::string> argv = {IBLAB_BINARY,
+                                     "render",
+                                     card,
+                                     "--width",
+                                     std::to_string(set.width),
+                                     "--height",
+                                     std::to_string(set.height),
+                                     "--spp",
+                                     std::to_string(spp),
+                                     "--seed",
+                                     std::to_string(seed),
+                                     "--integrator",
+                                     std::string(to_string(integrator)),
+                                     "-q",
+                                     "-o",
+                                     output.string()};
+    auto start = stopwatch_clock::now();
+    int status = run_process({.argv = argv, .out = to_null(), .err = to_null()}).status;
+    double seconds = seconds_since(start);
+    if (status != 0) throw error(card, fmt::format("iblab render failed (exit status {})", status));
+    if (read_image(output.string()).data != same_as.data)
+        throw error(output.string(),
+                    "iblab render's image differs from the library's render of the same seed");
+    return seconds;
 }
 
 struct halves {
@@ -218,7 +257,7 @@ bench::agreement check_agreement(const halves& iblab_ref, const halves& cycles_r
 }
 
 struct measurement {
-    std::vector<double> seconds, cpu_seconds, relmse;
+    std::vector<double> seconds, cpu_seconds, command_seconds, relmse;
     std::vector<std::vector<double>> mesh_relmse;  // [mesh][repetition]
 };
 
@@ -261,7 +300,11 @@ void run(const settings& set, const std::string& card, integrator_type integrato
                 timed_render r = which == 0
                                      ? render_iblab(s, integrator, timed_spps[k], seed)
                                      : render_cycles(set, card, integrator, timed_spps[k], seed, scratch);
+                if (which == 0)
+                    r.command_seconds =
+                        iblab_command_seconds(card, set, integrator, timed_spps[k], seed, scratch, r.beauty);
                 m[size_t(which)][k].seconds.push_back(r.seconds);
+                m[size_t(which)][k].command_seconds.push_back(r.command_seconds);
                 m[size_t(which)][k].cpu_seconds.push_back(r.cpu_seconds);
                 measurement& mk = m[size_t(which)][k];
                 mk.relmse.push_back(noise_floor(r.beauty, ref.a, ref.b, objects).relmse.corrected);
@@ -270,17 +313,21 @@ void run(const settings& set, const std::string& card, integrator_type integrato
                     mk.mesh_relmse[i].push_back(
                         noise_floor(r.beauty, ref.a, ref.b, meshes[i].mask).relmse.corrected);
             }
-    fs::remove(scratch);
+    for (const char* suffix : {"", ".json"}) fs::remove(scratch.string() + suffix);
+    fs::remove(fs::path(scratch).replace_extension(".png"));
 
-    fmt::print("{:<8} {:>5} {:>10} {:>10} {:>12} {:>13} {:>13}   (medians of {})\n", "renderer", "spp",
-               "seconds", "CPU s", "relMSE", "efficiency", "eff. by CPU", set.reps);
+    fmt::print("{:<8} {:>5} {:>10} {:>10} {:>10} {:>12} {:>13} {:>13} {:>13}   (medians of {})\n", "renderer",
+               "spp", "seconds", "CPU s", "command s", "relMSE", "efficiency", "eff. by CPU", "eff. command",
+               set.reps);
     for (size_t which = 0; which < 2; ++which)
         for (size_t k = 0; k < timed_spps.size(); ++k) {
             double seconds = bench::median(m[which][k].seconds), cpu = bench::median(m[which][k].cpu_seconds),
+                   command = bench::median(m[which][k].command_seconds),
                    relmse = bench::median(m[which][k].relmse);
-            fmt::print("{:<8} {:>5} {:>10.3f} {:>10.3f} {:>12.4e} {:>13.4g} {:>13.4g}\n",
-                       which == 0 ? "iblab" : "Cycles", timed_spps[k], seconds, cpu, relmse,
-                       bench::efficiency(relmse, seconds), bench::efficiency(relmse, cpu));
+            fmt::print("{:<8} {:>5} {:>10.3f} {:>10.3f} {:>10.3f} {:>12.4e} {:>13.4g} {:>13.4g} {:>13.4g}\n",
+                       which == 0 ? "iblab" : "Cycles", timed_spps[k], seconds, cpu, command, relmse,
+                       bench::efficiency(relmse, seconds), bench::efficiency(relmse, cpu),
+                       bench::efficiency(relmse, command));
         }
     for (size_t which = 0; which < 2; ++which)
         fmt::print("slope of log relMSE vs log spp, 64 to 256, {:<6}: {:.3f}\n",
@@ -288,7 +335,7 @@ void run(const settings& set, const std::string& card, integrator_type integrato
                    bench::log_log_slope(64, bench::median(m[which][0].relmse), 256,
                                         bench::median(m[which][1].relmse)));
     for (size_t k = 0; k < timed_spps.size(); ++k) {
-        std::vector<double> error_ratio, speed_ratio, efficiency_ratio, cpu_efficiency_ratio;
+        std::vector<double> error_ratio, speed_ratio, efficiency_ratio, cpu_efficiency_ratio, command_ratio;
         for (size_t r = 0; r < size_t(set.reps); ++r) {
             double ei = m[0][k].relmse[r], ec = m[1][k].relmse[r], ti = m[0][k].seconds[r],
                    tc = m[1][k].seconds[r];
@@ -297,12 +344,16 @@ void run(const settings& set, const std::string& card, integrator_type integrato
             efficiency_ratio.push_back(bench::efficiency(ei, ti) / bench::efficiency(ec, tc));
             cpu_efficiency_ratio.push_back(bench::efficiency(ei, m[0][k].cpu_seconds[r]) /
                                            bench::efficiency(ec, m[1][k].cpu_seconds[r]));
+            command_ratio.push_back(bench::efficiency(ei, m[0][k].command_seconds[r]) /
+                                    bench::efficiency(ec, m[1][k].command_seconds[r]));
         }
         fmt::print(
             "{:>4} spp: iblab/Cycles relMSE per sample {:.3f}, Cycles/iblab seconds {:.3f}, "
-            "efficiency iblab/Cycles {:.3f}, by CPU time {:.3f} (goal >= 2)\n",
+            "efficiency iblab/Cycles {:.3f}, by CPU time {:.3f}, by the whole command's wall time {:.3f} "
+            "(goal >= 2)\n",
             timed_spps[k], bench::median(error_ratio), bench::median(speed_ratio),
-            bench::median(efficiency_ratio), bench::median(cpu_efficiency_ratio));
+            bench::median(efficiency_ratio), bench::median(cpu_efficiency_ratio),
+            bench::median(command_ratio));
         // Where the two renderers differ, Cycles' relMSE against iblab's reference holds the
         // difference besides its noise, and flatters iblab's per-sample ratio: the same without it.
         if (agreement.within_noise()) continue;
