@@ -6,9 +6,11 @@
 #include <algorithm>
 
 #include "cli/commands.h"
+#include "core/huge_pages.h"
 #include "core/version.h"
 
 int main(int argc, char** argv) {
+    iblab::advise_heap_as_huge_pages();
     CLI::App app{"iblab: how wrong real-time image-based lighting is, where, and why"};
     app.set_version_flag("--version", std::string("iblab ") + IBLAB_VERSION);
     app.require_subcommand(1);

@@ -1,6 +1,6 @@
-// An allocator for large tables read at random (an environment map's sampling table): memory
-// aligned to 2 MiB and advised to the kernel as transparent huge pages, so that random reads
-// do not miss in the TLB on every access.
+// Transparent huge pages: an allocator for large tables read at random (an environment map's
+// sampling table), memory aligned to 2 MiB and advised to the kernel as huge pages so that random
+// reads do not miss in the TLB on every access; and the program's heap advised the same way.
 #pragma once
 
 #include <sys/mman.h>
@@ -9,6 +9,15 @@
 #include <new>
 
 namespace iblab {
+
+/// Advises the main heap, as it is and as far as the next 256 MiB it will grow, to the kernel as
+/// transparent huge pages, with glibc's malloc kept from returning large blocks to the kernel or
+/// taking them from mmap: every page a process touches first costs a fault (a 4 KiB page at a
+/// time; far more on a virtual machine), and a small render's start-up (reading and converting
+/// its map, building the map's sampling tables) was a third of it in faults. What glibc's
+/// GLIBC_TUNABLES=glibc.malloc.hugetlb=1 does, for a program that cannot set its environment
+/// before it starts. Call first in main; advice only (where the kernel says no, nothing changes).
+void advise_heap_as_huge_pages();
 
 template <typename T>
 struct huge_page_allocator {

@@ -130,7 +130,10 @@ envmap load_envmap(const std::string& path, const std::string& format, float int
             file.replace(px, 3, face_suffixes[size_t(face)]);
             image img = read_image(file);
             if (img.width != img.height) throw error(file, "a cube face must be square");
-            if (face == 0) env.width = env.height = img.width;
+            if (face == 0) {
+                env.width = env.height = img.width;
+                env.texels.reserve(6 * size_t(img.width) * size_t(img.width));
+            }
             if (img.width != env.width) throw error(file, "cube faces differ in size");
             append_texels(img, file, 0, 0, img.width, img.height, env);
         }
@@ -148,12 +151,14 @@ envmap load_envmap(const std::string& path, const std::string& format, float int
                 throw error(path, "a cube map must be a 4:3 horizontal cross or six _px.. files");
             int n = img.width / 4;
             env.width = env.height = n;
+            env.texels.reserve(6 * size_t(n) * size_t(n));
             for (auto [col, row] : cross_cells) append_texels(img, path, col * n, row * n, n, n, env);
         } else {
             if (env.layout == env_layout::angular && img.width != img.height)
                 throw error(path, "an angular map must be square");
             env.width = img.width;
             env.height = img.height;
+            env.texels.reserve(size_t(img.width) * size_t(img.height));
             append_texels(img, path, 0, 0, img.width, img.height, env);
         }
     }

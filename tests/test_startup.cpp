@@ -6,8 +6,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
+#include "core/huge_pages.h"
 #include "core/process.h"
 #include "tests/temp_files.h"
 
@@ -50,6 +55,28 @@ TEST(startup, openimageio_is_loaded_only_by_a_command_that_needs_it) {
     std::string with_map = loaded_libraries({"compare", dir.file("r.exr"), dir.file("r.exr"), "--map",
                                              dir.file("map.png"), "-o", dir.file("c.json")});
     EXPECT_NE(with_map.find("libiblab_openimageio.so"), std::string::npos);
+}
+
+// iblab's main advises its heap as transparent huge pages (a small render's start-up was a third
+// page faults): an allocation made after it lies in a mapping the kernel may back with them.
+TEST(startup, the_heap_is_advised_as_huge_pages) {
+    std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+    std::string modes((std::istreambuf_iterator<char>(mode)), std::istreambuf_iterator<char>());
+    if (modes.find("[never]") != std::string::npos || modes.empty()) GTEST_SKIP() << "THP is off here";
+    advise_heap_as_huge_pages();
+    std::vector<char> block(size_t(8) << 20, 1);
+    uintptr_t at = uintptr_t(block.data() + block.size() / 2);  // its ends may lie outside 2 MiB bounds
+    std::ifstream smaps("/proc/self/smaps");
+    bool inside = false, found = false;
+    for (std::string line; std::getline(smaps, line);) {
+        unsigned long begin = 0, end = 0;
+        if (std::sscanf(line.c_str(), "%lx-%lx", &begin, &end) == 2) inside = begin <= at && at < end;
+        if (inside && line.rfind("THPeligible:", 0) == 0) {
+            EXPECT_NE(line.find('1'), std::string::npos) << line;
+            found = true;
+        }
+    }
+    EXPECT_TRUE(found) << "no mapping of /proc/self/smaps holds the block";
 }
 
 }  // namespace

@@ -102,6 +102,16 @@ MUTANTS = [
      "if (rule.exclusive_minimum && !(x >= *rule.exclusive_minimum))",
      "a glTF schema's exclusiveMinimum checked as inclusive (yfov 0, attenuationDistance 0 let through)",
      "gltf_bounds.*"),
+    ("heap_not_advised", "core/huge_pages.cpp",
+     "        madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);", "        (void)begin;",
+     "the heap left without its huge-page advice", "startup.*"),
+    ("exr_channels_by_name", "core/image.cpp",
+     "return std::tie(a.layer, a.rank, a.suffix) < std::tie(b.layer, b.rank, b.suffix);",
+     "return a.name < b.name;",
+     "an EXR's channels in the file's order (by name: B, G, R) instead of OpenImageIO's", "image.*"),
+    ("png_truncated", "core/image.cpp",
+     "s += s < 0 ? -0.5f : 0.5f;", "s += 0;",
+     "PNG bytes truncated instead of rounded", "image.*"),
 ]
 
 
