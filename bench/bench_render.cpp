@@ -13,6 +13,7 @@
 
 #include "approx/envconvert.h"
 #include "bench/bench_common.h"
+#include "core/huge_pages.h"
 #include "renderer/render.h"
 
 namespace {
@@ -95,6 +96,7 @@ BENCHMARK(path_tracer_vs_bare_traversal_small_map)
 }  // namespace
 
 int main(int argc, char** argv) {
+    advise_heap_as_huge_pages();  // as iblab's main does: both sides of the ratio share the heap
     benchmark::AddCustomContext("cpu_model", cpu_model());
     std::vector<char*> args(argv, argv + argc);
     std::string interleave = "--benchmark_enable_random_interleaving=true";
