@@ -60,6 +60,9 @@ TEST(startup, openimageio_is_loaded_only_by_a_command_that_needs_it) {
 // iblab's main advises its heap as transparent huge pages (a small render's start-up was a third
 // page faults): an allocation made after it lies in a mapping the kernel may back with them.
 TEST(startup, the_heap_is_advised_as_huge_pages) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer's allocator has its own memory, not glibc's heap";
+#endif
     std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
     std::string modes((std::istreambuf_iterator<char>(mode)), std::istreambuf_iterator<char>());
     if (modes.find("[never]") != std::string::npos || modes.empty()) GTEST_SKIP() << "THP is off here";
