@@ -42,11 +42,6 @@ void check_image_memory(const std::string& path, int64_t width, int64_t height, 
 // (strictly) is refused here in its words, and so is a part larger than the memory limit or with
 // more chunks than the file has room for (8 bytes each in its table).
 void check_exr_header(const std::string& path) {
-    {
-        char magic[4] = {};
-        std::ifstream file(path, std::ios::binary);
-        if (!file.read(magic, 4) || std::memcmp(magic, "\x76\x2f\x31\x01", 4) != 0) return;
-    }
     static thread_local std::string first_message;
     first_message.clear();
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
@@ -165,14 +160,22 @@ void check_exr_channels(const std::string& path, const Imf::Header& header) {
                                           it.name(), it.channel().xSampling, it.channel().ySampling));
 }
 
-// The first part of an EXR file (as OpenImageIO reads it): its data window, every channel as
-// float, in channels_in_order. Integer (UINT) channels are mapped to [0, 1].
-image read_exr(const std::string& path, image_file_info* info) {
+// A file that starts as an EXR, its header checked (check_exr_header, before OpenEXR's C++ library
+// allocates what it declares) and open at its first part.
+std::unique_ptr<Imf::InputFile> open_exr(const std::string& path) {
+    check_exr_header(path);
     auto file = exr_call(path, "cannot read image (OpenEXR exception: ", [&] {
         return std::make_unique<Imf::InputFile>(path.c_str());
     });
+    check_exr_channels(path, file->header());
+    return file;
+}
+
+// The first part of an EXR file (as OpenImageIO reads it): its data window, every channel as
+// float, in channels_in_order. Integer (UINT) channels are mapped to [0, 1].
+image read_exr(const std::string& path, image_file_info* info) {
+    std::unique_ptr<Imf::InputFile> file = open_exr(path);  // every part held to the memory limit
     const Imf::Header& header = file->header();
-    check_exr_channels(path, header);
     const Imath::Box2i window = header.dataWindow();
     image result;
     result.width = window.max.x - window.min.x + 1, result.height = window.max.y - window.min.y + 1;
@@ -180,10 +183,10 @@ image read_exr(const std::string& path, image_file_info* info) {
     result.channels = int(names.size());
     if (result.width <= 0 || result.height <= 0 || result.channels <= 0)
         throw error(path, "image has no pixels");
-    check_image_memory(path, result.width, result.height, result.channels, 0);
-    bool any_uint = false;
-    for (const std::string& name : names)
-        any_uint |= header.channels().find(name).channel().type == Imf::UINT;
+    std::vector<bool> integer(names.size());
+    for (size_t c = 0; c < names.size(); ++c)
+        integer[c] = header.channels().find(names[c]).channel().type == Imf::UINT;
+    const bool any_uint = std::find(integer.begin(), integer.end(), true) != integer.end();
     // Read in bands of about 1 MB (whole rows of tiles) into an image with room for 16 floats a
     // byte of the file (maps hold 1 to 4) that grows past that as it is read: a file that declares
     // more pixels than it holds fails before they are allocated.
@@ -206,12 +209,11 @@ image read_exr(const std::string& path, image_file_info* info) {
         result.data.resize(at + size_t(rows) * row_values);
         Imf::FrameBuffer frame;
         for (size_t c = 0; c < names.size(); ++c) {
-            bool uint = header.channels().find(names[c]).channel().type == Imf::UINT;
-            char* base = uint ? reinterpret_cast<char*>(integers.data() + c)
-                              : reinterpret_cast<char*>(result.data.data() + at + c);
-            frame.insert(names[c],
-                         Imf::Slice::Make(uint ? Imf::UINT : Imf::FLOAT, base, Imath::V2i(window.min.x, y0),
-                                          result.width, rows, pixel_bytes, row_bytes));
+            char* base = integer[c] ? reinterpret_cast<char*>(integers.data() + c)
+                                    : reinterpret_cast<char*>(result.data.data() + at + c);
+            frame.insert(names[c], Imf::Slice::Make(integer[c] ? Imf::UINT : Imf::FLOAT, base,
+                                                    Imath::V2i(window.min.x, y0), result.width, rows,
+                                                    pixel_bytes, row_bytes));
         }
         exr_call(path, "cannot decode image (Failed OpenEXR read: ", [&] {
             file->setFrameBuffer(frame);
@@ -219,7 +221,7 @@ image read_exr(const std::string& path, image_file_info* info) {
         });
         if (any_uint)
             for (size_t c = 0; c < names.size(); ++c)
-                if (header.channels().find(names[c]).channel().type == Imf::UINT)
+                if (integer[c])
                     for (size_t v = c; v < size_t(rows) * row_values; v += size_t(result.channels))
                         result.data[at + v] = float(double(integers[v]) / 4294967295.0);
     }
@@ -252,23 +254,13 @@ std::unique_ptr<openimageio::image_file> open_other_format(const std::string& pa
 
 image_file_info read_image_info(const std::string& path) {
     check_is_file(path);
-    if (starts_as_exr(path)) {
-        check_exr_header(path);
-        auto file = exr_call(path, "cannot read image (OpenEXR exception: ", [&] {
-            return std::make_unique<Imf::InputFile>(path.c_str());
-        });
-        check_exr_channels(path, file->header());
-        return exr_info(file->header());
-    }
+    if (starts_as_exr(path)) return exr_info(open_exr(path)->header());
     return open_other_format(path)->header().info;
 }
 
 image read_image(const std::string& path, image_file_info* info) {
     check_is_file(path);
-    if (starts_as_exr(path)) {
-        check_exr_header(path);
-        return read_exr(path, info);
-    }
+    if (starts_as_exr(path)) return read_exr(path, info);
     std::unique_ptr<openimageio::image_file> file = open_other_format(path);
     image result = file->read_pixels();
     if (info) *info = file->header().info;
