@@ -18,3 +18,4 @@ target_link_libraries(iblab_openimageio PRIVATE OpenImageIO::OpenImageIO fmt::fm
 set_target_properties(iblab_openimageio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR} PREFIX "lib")
 add_dependencies(iblab_core iblab_openimageio)
 target_compile_definitions(iblab_core PRIVATE IBLAB_OPENIMAGEIO_MODULE="$<TARGET_FILE:iblab_openimageio>")
+set_target_properties(iblab_core PROPERTIES INTERPROCEDURAL_OPTIMIZATION ${IBLAB_LTO})

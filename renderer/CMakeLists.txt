@@ -6,3 +6,4 @@ add_library(iblab_renderer
 target_link_libraries(iblab_renderer
   PUBLIC iblab_scene TBB::tbb nlohmann_json::nlohmann_json
   PRIVATE embree)
+set_target_properties(iblab_renderer PROPERTIES INTERPROCEDURAL_OPTIMIZATION ${IBLAB_LTO})

@@ -3,3 +3,4 @@ add_library(iblab_scene camera.cpp envmap.cpp gltf.cpp gltf_bounds.cpp material.
 target_link_libraries(iblab_scene
   PUBLIC iblab_core
   PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+set_target_properties(iblab_scene PROPERTIES INTERPROCEDURAL_OPTIMIZATION ${IBLAB_LTO})
