@@ -12,6 +12,7 @@
 #include "core/memory_limit.h"
 #include "core/output_files.h"
 #include "core/version.h"
+#include "renderer/build_identity.h"
 #include "renderer/bvh.h"
 #include "scene/dispersion.h"
 
@@ -102,6 +103,7 @@ nlohmann::json render_info(const scene& s, const render_command_options& options
     return {
         {"program", "iblab render"},
         {"version", IBLAB_VERSION},
+        {"renderer_build", renderer_build_identity()},
         {"scene", options.scene.path},
         {"environment",
          {{"file", s.env.file},

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/output_files.h"
 #include "core/version.h"
+#include "renderer/build_identity.h"
 
 namespace iblab {
 
@@ -72,7 +73,8 @@ std::string default_cache_dir() {
 }
 
 std::string reference_cache_key(const std::string& card, const scene& s, const reference_options& o,
-                                const std::vector<std::string>& farm_halves) {
+                                const std::vector<std::string>& farm_halves,
+                                std::string_view build_identity) {
     fnv1a h;
     h.add_file(card);
     std::ifstream in(card);
@@ -83,9 +85,9 @@ std::string reference_cache_key(const std::string& card, const scene& s, const r
             h.add_file(f);
     if (!s.env.file.empty() && fs::exists(s.env.file)) h.add_file(s.env.file);
     for (const std::string& f : farm_halves) h.add_file(f);
-    h.add(fmt::format("{}x{} noise {} time {} depth {} direct {} max {} {} version {}", s.film.width,
-                      s.film.height, o.noise_target, o.time_budget, o.max_depth, o.direct_spp, o.max_seconds,
-                      o.max_spp_per_half, IBLAB_VERSION));
+    h.add(fmt::format("{}x{} noise {} time {} depth {} direct {} max {} {} version {} renderer {}",
+                      s.film.width, s.film.height, o.noise_target, o.time_budget, o.max_depth, o.direct_spp,
+                      o.max_seconds, o.max_spp_per_half, IBLAB_VERSION, build_identity));
     return fmt::format("{:016x}", h.state);
 }
 
@@ -121,7 +123,9 @@ std::optional<study_reference> read_cached_reference(const std::string& folder) 
     std::ifstream in(fs::path(folder) / "meta.json");
     if (!in) return std::nullopt;
     json meta = json::parse(in, nullptr, false);
-    if (!meta.is_object() || meta.value("version", "") != IBLAB_VERSION) return std::nullopt;
+    if (!meta.is_object() || meta.value("version", "") != IBLAB_VERSION ||
+        meta.value("renderer_build", "") != renderer_build_identity())
+        return std::nullopt;
     try {
         study_reference r;
         auto file = [&](const std::string& name) { return (fs::path(folder) / name).string(); };
@@ -166,6 +170,7 @@ void write_cached_reference(const std::string& folder, const study_reference& r)
             ladder.push_back({{"spp", step.spp}, {"seconds", step.seconds}});
         }
         json meta = {{"version", IBLAB_VERSION},
+                     {"renderer_build", renderer_build_identity()},
                      {"key", r.cache_key},
                      {"spp_per_half", r.spp_per_half},
                      {"seconds", r.seconds},

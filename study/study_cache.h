@@ -9,7 +9,7 @@
 namespace iblab {
 
 /// The reference in `folder` (without its average and cache fields), or empty when there is none
-/// of this program version or it is damaged (with a warning).
+/// of this program version and renderer build, or it is damaged (with a warning).
 std::optional<study_reference> read_cached_reference(const std::string& folder);
 
 /// Writes the reference to `folder` through a temporary folder renamed at the end; a failure is a

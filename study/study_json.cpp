@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/version.h"
+#include "renderer/build_identity.h"
 #include "study/study.h"
 
 namespace iblab {
@@ -229,6 +230,7 @@ json to_json(const study_result& r) {
     return {
         {"schema_version", 1},
         {"iblab_version", IBLAB_VERSION},
+        {"renderer_build", renderer_build_identity()},
         {"cpu", r.cpu},
         {"budget", {{"metric", to_string(r.budget.metric)}, {"value", r.budget.value}}},
         {"gpu_cost_model",

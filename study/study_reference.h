@@ -6,10 +6,12 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "compare/metrics.h"
 #include "core/image.h"
+#include "renderer/build_identity.h"
 #include "renderer/bvh.h"
 #include "scene/scene.h"
 
@@ -64,9 +66,11 @@ std::string default_cache_dir();
 
 /// A hash of everything the reference depends on: the card and every file it names (glTF,
 /// buffers, images, the environment map), the farm's halves if they come from a farm, the film,
-/// the options and the program version.
+/// the options, the program version and the renderer's build identity (renderer/build_identity.h),
+/// so that a changed renderer is never answered with an older reference.
 std::string reference_cache_key(const std::string& card, const scene& s, const reference_options& options,
-                                const std::vector<std::string>& farm_halves = {});
+                                const std::vector<std::string>& farm_halves = {},
+                                std::string_view build_identity = renderer_build_identity());
 
 /// The relative standard error of R = (A + B) / 2 per object pixel, |A - B| / (A + B) of the
 /// luminance, its median over the mask divided by 0.6745 (the median of |N(0, 1)|, so that a

@@ -118,6 +118,26 @@ TEST(study, a_small_study_end_to_end) {
     EXPECT_EQ(again.scenes[0].reference.half_a.data, s.reference.half_a.data);
     o.reference.fresh = true;
     EXPECT_FALSE(run_study(o).scenes[0].reference.cached);
+
+    // a cached reference of another renderer build is not reused
+    o.reference.fresh = false;
+    std::string meta_path = o.reference.cache_dir + "/" + s.reference.cache_key + "/meta.json";
+    json meta = json::parse(std::ifstream(meta_path));
+    ASSERT_EQ(meta.value("renderer_build", ""), std::string(renderer_build_identity()));
+    meta["renderer_build"] = "0123456789abcdef";
+    std::ofstream(meta_path) << meta.dump();
+    EXPECT_FALSE(run_study(o).scenes[0].reference.cached);
+}
+
+// The cache key names the renderer's build: another build's reference is kept under another key.
+TEST(study, the_reference_cache_key_names_the_renderer_build) {
+    std::string card = std::string(IBLAB_SCENES) + "/mirror_sphere.json";
+    scene s = load_scene({card, "", 16, 12});
+    reference_options o;
+    std::string here = reference_cache_key(card, s, o);
+    EXPECT_EQ(here, reference_cache_key(card, s, o, {}, renderer_build_identity()));
+    EXPECT_NE(here, reference_cache_key(card, s, o, {}, "0123456789abcdef"));
+    EXPECT_EQ(renderer_build_identity().size(), 16u);
 }
 
 const decomposition_part& part_named(const decomposition_row& row, const std::string& name) {
