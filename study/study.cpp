@@ -39,13 +39,18 @@ scene_study study_scene(const scene& s, const bvh& accel, const std::string& nam
     if (std::count(objects.begin(), objects.end(), uint8_t(1)) == 0)
         throw error(card, "the camera sees no object: there is nothing to study");
     out.flip_between_halves = mean_over(hdr_flip(ref.half_a, ref.half_b).error, objects);
+    out.materials = material_coverages(s, ref.material_id);
     for (const ladder_step& step : ref.ladder) {
         metric_maps maps = compute_metric_maps(step.beauty, ref.average);
-        out.convergence.push_back(
-            {step.spp, step.seconds,
-             measure_errors(step.beauty, ref.half_a, ref.half_b, ref.average, maps, objects)});
+        convergence_point c{step.spp,
+                            step.seconds,
+                            measure_errors(step.beauty, ref.half_a, ref.half_b, ref.average, maps, objects),
+                            {}};
+        for (const material_coverage& m : out.materials)
+            c.per_material[m.name] = measure_errors(step.beauty, ref.half_a, ref.half_b, ref.average, maps,
+                                                    material_mask(ref.material_id, m.index));
+        out.convergence.push_back(std::move(c));
     }
-    out.materials = material_coverages(s, ref.material_id);
     bool glass = std::any_of(out.materials.begin(), out.materials.end(),
                              [](const material_coverage& m) { return m.type == material_type::dielectric; });
     if (glass) out.fresnel_fit = fit_scene_fresnel(s, accel);
@@ -71,7 +76,7 @@ scene_study study_scene(const scene& s, const bvh& accel, const std::string& nam
                      [&](const variant_result& v) { return v.spec.id == combined.id; }))
         run(combined);
     mark_pareto_front(out.variants, o.budget);
-    out.advice = recommend(out.variants, out.materials, o.budget);
+    out.advice = recommend(out.variants, out.materials, o.budget, out.convergence, out.flip_between_halves);
     say("decomposition");
     out.decomposition = decompose(s, accel, ref, out.materials, out.variants, out.fresnel_fit, store);
     return out;

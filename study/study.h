@@ -30,13 +30,6 @@ struct study_options {
     std::function<void(const std::string&)> progress;   // one line per step; empty: silent
 };
 
-/// A rung of the convergence ladder against the reference.
-struct convergence_point {
-    int spp = 0;
-    double seconds = 0;
-    error_summary error;
-};
-
 /// One scene's study.
 struct scene_study {
     std::string name, card;

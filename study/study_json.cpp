@@ -71,7 +71,17 @@ json settings_json(const variant_spec& v) {
 }
 
 json recommended_json(const recommended& r) {
-    return {{"variant", r.variant}, {"within_budget", r.within_budget}, {"sentence", r.sentence}};
+    json j = {{"variant", r.variant.empty() ? json(nullptr) : json(r.variant)},
+              {"within_budget", r.within_budget},
+              {"sentence", r.sentence}};
+    if (r.variant.empty())
+        j["variant_note"] = "nothing recommended: the budget is below the reference's noise";
+    if (r.path_tracer)
+        j["path_tracer"] = {{"spp", r.path_tracer->spp},
+                            {"seconds", r.path_tracer->seconds},
+                            {"error", r.path_tracer->error},
+                            {"within_budget", r.path_tracer->within_budget}};
+    return j;
 }
 
 json scene_json(const scene_study& s) {
@@ -108,6 +118,13 @@ json scene_json(const scene_study& s) {
                   {"relmse", c.error.relmse ? json(*c.error.relmse) : json(nullptr)},
                   {"relmse_corrected", c.error.relmse_corrected}};
         if (!c.error.relmse) j["relmse_note"] = c.error.relmse_note;
+        json per_material = json::object();
+        for (const auto& [name, e] : c.per_material) {
+            json m = {{"flip_mean", e.flip_mean}, {"relmse", e.relmse ? json(*e.relmse) : json(nullptr)}};
+            if (!e.relmse) m["relmse_note"] = e.relmse_note;
+            per_material[name] = m;
+        }
+        j["per_material"] = per_material;
         convergence.push_back(j);
     }
     json variants = json::array();
@@ -151,6 +168,11 @@ json scene_json(const scene_study& s) {
     }
     json per_material = json::object();
     for (const auto& [name, r] : s.advice.per_material) per_material[name] = recommended_json(r);
+    json recommendation = {{"overall", recommended_json(s.advice.overall)},
+                           {"per_material", per_material},
+                           {"not_needed", s.advice.not_needed},
+                           {"closest", s.advice.closest ? json(*s.advice.closest) : json(nullptr)}};
+    if (s.advice.below_noise) recommendation["below_noise"] = *s.advice.below_noise;
     json fits = json::object();
     if (s.fresnel_fit)
         fits["fresnel"] = {{"ior", s.fresnel_fit->ior},
@@ -187,11 +209,7 @@ json scene_json(const scene_study& s) {
             {"recommended_combination", s.recommended_combination},
             {"skipped", s.skipped},
             {"decomposition", decomposition},
-            {"recommendation",
-             {{"overall", recommended_json(s.advice.overall)},
-              {"per_material", per_material},
-              {"not_needed", s.advice.not_needed},
-              {"closest", s.advice.closest ? json(*s.advice.closest) : json(nullptr)}}},
+            {"recommendation", recommendation},
             {"fits", fits}};
 }
 

@@ -34,16 +34,40 @@ std::string describe(const variant_result& v, const error_summary& e, const stud
                        budget_value(e, budget.metric), where, 1000 * v.frame_seconds);
 }
 
-// The cheapest within budget of the variants, on one error (overall or a material's).
-template <class error_of, class cost_of>
+// The path tracer's cheapest rung within budget on one error, else its top rung; empty without
+// a ladder. `error` is null for a rung that did not measure it.
+template <class rung_error_of>
+std::optional<path_tracer_rung> path_tracer_answer(const std::vector<convergence_point>& ladder,
+                                                   const study_budget& budget, rung_error_of error) {
+    std::optional<path_tracer_rung> top;
+    for (const convergence_point& c : ladder) {  // in order of spp
+        const error_summary* e = error(c);
+        if (!e) continue;
+        path_tracer_rung rung{c.spp, c.seconds, budget_value(*e, budget.metric), within_budget(*e, budget)};
+        if (rung.within_budget) return rung;
+        top = rung;
+    }
+    return top;
+}
+
+// "HDR-FLIP <= 0.05"
+std::string budget_text(const study_budget& budget) {
+    return fmt::format("{} {} {:g}", metric_label(budget.metric),
+                       budget.metric == budget_metric::ssim ? ">=" : "<=", budget.value);
+}
+
+// The cheapest within budget of the variants, on one error (overall or a material's); where none
+// is, the path tracer's answer from the ladder and the closest variant.
+template <class error_of, class cost_of, class rung_error_of>
 recommended choose(const std::vector<variant_result>& variants, const study_budget& budget, error_of error,
-                   cost_of cost, const std::string& where, std::optional<std::string>* closest) {
+                   cost_of cost, const std::string& where, std::optional<std::string>* closest,
+                   const std::vector<convergence_point>& ladder, rung_error_of rung_error) {
     const variant_result* best = nullptr;
     for (const variant_result& v : variants)
         if (within_budget(error(v), budget) &&
             (!best || cheaper(cost(v), v.frame_seconds, cost(*best), best->frame_seconds)))
             best = &v;
-    if (best) return {best->spec.id, true, describe(*best, error(*best), budget, where)};
+    if (best) return {best->spec.id, true, describe(*best, error(*best), budget, where), std::nullopt};
     const variant_result* near = nullptr;
     for (const variant_result& v : variants)
         if (!near || !no_worse(budget_value(error(*near), budget.metric),
@@ -51,10 +75,26 @@ recommended choose(const std::vector<variant_result>& variants, const study_budg
             near = &v;
     if (!near) return {};
     if (closest) *closest = near->spec.id;
-    return {near->spec.id, false,
-            fmt::format("nothing meets {} {} {:g}{}; the closest is {}", metric_label(budget.metric),
-                        budget.metric == budget_metric::ssim ? ">=" : "<=", budget.value, where,
-                        describe(*near, error(*near), budget, where))};
+    std::optional<path_tracer_rung> traced = path_tracer_answer(ladder, budget, rung_error);
+    std::string near_text = describe(*near, error(*near), budget, where);
+    std::string sentence;
+    if (!traced)
+        sentence =
+            fmt::format("nothing meets {}{}; the closest is {}", budget_text(budget), where, near_text);
+    else if (traced->within_budget)
+        sentence = fmt::format(
+            "no real-time trick meets {}{}; the path tracer does from {} spp: {} {:.3g}{} at {:.3g} s per "
+            "frame "
+            "on this CPU. The closest trick is {}",
+            budget_text(budget), where, traced->spp, metric_label(budget.metric), traced->error, where,
+            traced->seconds, near_text);
+    else
+        sentence = fmt::format(
+            "nothing meets {}{}, not even the path tracer at {} spp ({} {:.3g}{}, {:.3g} s per frame); the "
+            "closest trick is {}",
+            budget_text(budget), where, traced->spp, metric_label(budget.metric), traced->error, where,
+            traced->seconds, near_text);
+    return {near->spec.id, false, sentence, traced};
 }
 
 }  // namespace
@@ -96,7 +136,8 @@ variant_settings recommended_combination(const std::vector<variant_result>& vari
         if (candidates.size() == 1) continue;
         recommended pick = choose(
             candidates, budget, [](const variant_result& v) -> const error_summary& { return v.overall; },
-            [](const variant_result& v) -> const gpu_cost& { return v.cost; }, "", nullptr);
+            [](const variant_result& v) -> const gpu_cost& { return v.cost; }, "", nullptr, {},
+            [](const convergence_point&) { return static_cast<const error_summary*>(nullptr); });
         for (const variant_result& v : candidates)
             if (v.spec.id == pick.variant) apply_group(combined, v.spec.settings, group);
     }
@@ -104,11 +145,26 @@ variant_settings recommended_combination(const std::vector<variant_result>& vari
 }
 
 recommendation recommend(const std::vector<variant_result>& variants,
-                         const std::vector<material_coverage>& seen, const study_budget& budget) {
+                         const std::vector<material_coverage>& seen, const study_budget& budget,
+                         const std::vector<convergence_point>& ladder, double halves_flip) {
     recommendation r;
+    if (budget.metric == budget_metric::flip && budget.value < halves_flip) {
+        r.below_noise = fmt::format(
+            "The budget {} is below what this reference can tell apart: its two halves differ from each "
+            "other by HDR-FLIP {:.3g}, so an image within the budget and one outside it would measure alike. "
+            "Nothing is recommended on it: render a less noisy reference (--reference-noise, "
+            "--reference-max-seconds, --reference-time) or set a budget of at least {:.3g}.",
+            budget_text(budget), halves_flip, halves_flip);
+        r.overall = {"", false, *r.below_noise, std::nullopt};
+        for (const material_coverage& m : seen)
+            r.per_material[m.name] = {"", false, "not judged: the budget is below the reference's noise",
+                                      std::nullopt};
+        return r;
+    }
     r.overall = choose(
         variants, budget, [](const variant_result& v) -> const error_summary& { return v.overall; },
-        [](const variant_result& v) -> const gpu_cost& { return v.cost; }, "", &r.closest);
+        [](const variant_result& v) -> const gpu_cost& { return v.cost; }, "", &r.closest, ladder,
+        [](const convergence_point& c) { return &c.error; });
     for (const material_coverage& m : seen) {
         std::vector<variant_result> on;  // the variants measured on this material
         for (const variant_result& v : variants)
@@ -117,7 +173,11 @@ recommendation recommend(const std::vector<variant_result>& variants,
             on, budget,
             [&](const variant_result& v) -> const error_summary& { return v.per_material.at(m.name); },
             [&](const variant_result& v) -> const gpu_cost& { return v.material_cost.at(m.name); },
-            " on " + m.name, nullptr);
+            " on " + m.name, nullptr, ladder,
+            [&](const convergence_point& c) -> const error_summary* {
+                auto it = c.per_material.find(m.name);
+                return it == c.per_material.end() ? nullptr : &it->second;
+            });
     }
     // what the scene does not need: a choice that moves the error by under a tenth of the budget
     auto baseline = std::find_if(variants.begin(), variants.end(),

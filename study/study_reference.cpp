@@ -177,6 +177,12 @@ pixel_mask object_mask(const image& material_id) {
     return mask;
 }
 
+pixel_mask material_mask(const image& material_id, int index) {
+    pixel_mask mask(material_id.data.size());
+    for (size_t p = 0; p < mask.size(); ++p) mask[p] = material_id.data[p] == float(index);
+    return mask;
+}
+
 double reference_noise(const image& a, const image& b, const pixel_mask& objects) {
     std::vector<double> relative;
     for (size_t p = 0; p < objects.size(); ++p) {

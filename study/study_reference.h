@@ -79,6 +79,8 @@ double reference_noise(const image& a, const image& b, const pixel_mask& objects
 
 /// Every pixel that is not pure background in the id layer.
 pixel_mask object_mask(const image& material_id);
+/// The pixels wholly of material `index` (none of a mixed pixel's).
+pixel_mask material_mask(const image& material_id, int index);
 
 /// The ladder of a farm's reference stops at this fraction of its spp per half (the largest power
 /// of 4 within it): the halves are rendered elsewhere, and a ladder up to their own spp would cost

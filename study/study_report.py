@@ -155,6 +155,12 @@ def check_results(folder, results):
         chosen = overall.get("variant")
         if chosen is not None and chosen not in ids:
             raise ReportError(f"{where}.recommendation.overall.variant {chosen!r} is no variant of the scene")
+        traced = overall.get("path_tracer")
+        if traced is not None:
+            w = where + ".recommendation.overall.path_tracer"
+            need_number(need(overall, "path_tracer", where + ".recommendation.overall", dict), "spp", w)
+            need_number(traced, "seconds", w)
+            need(traced, "within_budget", w, bool)
         closest = rec.get("closest")
         if closest is not None and closest not in ids:
             raise ReportError(f"{where}.recommendation.closest {closest!r} is no variant of the scene")
@@ -537,8 +543,16 @@ def recommendation_block(scene, budget):
     by_id = {v["id"]: v for v in scene["variants"]}
     metric_name = METRICS[budget["metric"]][1]
     parts = []
-    if overall["within_budget"]:
+    traced = overall.get("path_tracer") or {}
+    if rec.get("below_noise"):
+        parts.append(f'<p class="verdict bad">Not judged: {esc(rec["below_noise"])}</p>')
+    elif overall["within_budget"]:
         parts.append(f'<p class="verdict ok">Use: {esc(overall["sentence"])}</p>')
+    elif traced.get("within_budget"):
+        parts.append(f'<p class="verdict bad">No real-time trick meets the budget ({esc(metric_name)} '
+                     f'{budget_op(budget["metric"])} {budget["value"]:g}); the path tracer does from '
+                     f'{traced["spp"]} spp, at {traced["seconds"]:.3g} s per frame on this CPU.</p>')
+        parts.append(f'<p>{esc(overall["sentence"])}</p>')
     else:
         closest = rec.get("closest") or overall.get("variant")
         name = by_id[closest]["label"] if closest in by_id else "none"
@@ -555,7 +569,11 @@ def recommendation_block(scene, budget):
     if per:
         items = []
         for mat, r in per.items():
-            mark = "within budget" if r.get("within_budget") else "not within budget"
+            mat_traced = r.get("path_tracer") or {}
+            mark = ("within budget" if r.get("within_budget")
+                    else f"the path tracer from {mat_traced['spp']} spp" if mat_traced.get("within_budget")
+                    else "not judged" if rec.get("below_noise")
+                    else "not within budget")
             items.append(f"<li><b>{esc(mat)}</b>: {esc(r.get('sentence', ''))} <span class=\"dim\">({mark})</span></li>")
         parts.append("<p><b>Per material:</b></p><ul>" + "".join(items) + "</ul>")
     return '<div class="recommendation">' + "".join(parts) + "</div>"
@@ -790,10 +808,15 @@ def summary_table(results):
         chosen = overall.get("variant") if overall["within_budget"] else rec.get("closest")
         v = by_id.get(chosen)
         value = metric_value(v["error"]["overall"], budget["metric"]) if v else None
+        traced = overall.get("path_tracer") or {}
+        verdict = ("yes" if overall["within_budget"]
+                   else "not judged (below the reference's noise)" if rec.get("below_noise")
+                   else f"no trick (the closest); the path tracer from {traced['spp']} spp" if traced.get("within_budget")
+                   else "no (the closest)")
         rows.append("<tr>" + f'<td data-sort="{esc(s["name"])}"><a href="#scene-{esc(s["name"])}">{esc(s["name"])}</a></td>'
                     + text_cell(v["label"] if v else "none")
                     + f'<td data-sort="{int(overall["within_budget"])}" class="{"yes" if overall["within_budget"] else "no"}">'
-                      f'{"yes" if overall["within_budget"] else "no (the closest)"}</td>'
+                      f'{esc(verdict)}</td>'
                     + cell(value, "no value") + cell(v["frame_seconds"] if v else None, "no variant", kind="seconds")
                     + cell(len(s["variants"])) + cell(s["reference"]["seconds"], kind="seconds") + "</tr>")
     names = ["scene", "recommended", "within budget", METRICS[budget["metric"]][1], "per frame", "variants",

@@ -210,11 +210,9 @@ variant_result run_variant(const scene& s, const bvh& accel, const variant_spec&
     r.flip_map = maps.flip.error;
     pixel_mask objects = object_mask(ref.material_id);
     r.overall = measure_errors(r.beauty, ref.half_a, ref.half_b, ref.average, maps, objects);
-    for (const material_coverage& m : seen) {
-        pixel_mask only(objects.size());
-        for (size_t p = 0; p < only.size(); ++p) only[p] = ref.material_id.data[p] == float(m.index);
-        r.per_material[m.name] = measure_errors(r.beauty, ref.half_a, ref.half_b, ref.average, maps, only);
-    }
+    for (const material_coverage& m : seen)
+        r.per_material[m.name] = measure_errors(r.beauty, ref.half_a, ref.half_b, ref.average, maps,
+                                                material_mask(ref.material_id, m.index));
     return r;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <tuple>
 
 #include "study/study.h"
 #include "tests/temp_files.h"
@@ -127,6 +128,66 @@ TEST(study, a_small_study_end_to_end) {
     meta["renderer_build"] = "0123456789abcdef";
     std::ofstream(meta_path) << meta.dump();
     EXPECT_FALSE(run_study(o).scenes[0].reference.cached);
+}
+
+// Where no trick meets the budget the path tracer's own ladder answers, with its cheapest rung
+// within the budget (per material from that material's error); where no rung does either, its top
+// rung is named as not meeting it; a budget below the reference halves' HDR-FLIP is not judged.
+TEST(study, the_path_tracer_answers_where_no_trick_meets_the_budget) {
+    auto flip = [](double value) {
+        error_summary e;
+        e.flip_mean = value;
+        return e;
+    };
+    std::vector<material_coverage> seen{{0, "mirror", material_type::mirror, 10},
+                                        {1, "ground", material_type::lambertian, 10}};
+    variant_result baseline;
+    baseline.spec = {"base", "the baseline", "baseline", {}};
+    baseline.frame_seconds = 0.002;
+    baseline.overall = flip(0.3);
+    baseline.per_material = {{"mirror", flip(0.5)}, {"ground", flip(0.04)}};
+    baseline.material_cost = {{"mirror", {}}, {"ground", {}}};
+    std::vector<variant_result> variants{baseline};
+    std::vector<convergence_point> ladder;
+    for (auto [spp, seconds, overall, mirror, ground] :
+         {std::tuple{1, 0.04, 0.5, 0.6, 0.3}, std::tuple{16, 0.4, 0.1, 0.12, 0.09},
+          std::tuple{64, 1.7, 0.045, 0.07, 0.03}, std::tuple{256, 6.7, 0.03, 0.04, 0.02}})
+        ladder.push_back({spp, seconds, flip(overall), {{"mirror", flip(mirror)}, {"ground", flip(ground)}}});
+    const study_budget budget{budget_metric::flip, 0.05};
+
+    recommendation r = recommend(variants, seen, budget, ladder, 0.02);
+    EXPECT_FALSE(r.below_noise);
+    EXPECT_FALSE(r.overall.within_budget);
+    ASSERT_TRUE(r.overall.path_tracer.has_value());
+    EXPECT_TRUE(r.overall.path_tracer->within_budget);
+    EXPECT_EQ(r.overall.path_tracer->spp, 64);
+    EXPECT_DOUBLE_EQ(r.overall.path_tracer->seconds, 1.7);
+    EXPECT_NE(r.overall.sentence.find("the path tracer does from 64 spp"), std::string::npos)
+        << r.overall.sentence;
+    // the mirror needs 256 spp; the ground is met by the trick itself
+    ASSERT_TRUE(r.per_material["mirror"].path_tracer.has_value());
+    EXPECT_EQ(r.per_material["mirror"].path_tracer->spp, 256);
+    EXPECT_TRUE(r.per_material["ground"].within_budget);
+    EXPECT_FALSE(r.per_material["ground"].path_tracer.has_value());
+
+    // a budget no rung meets: the top rung, said not to meet it
+    recommendation tight = recommend(variants, seen, {budget_metric::flip, 0.025}, ladder, 0.02);
+    ASSERT_TRUE(tight.overall.path_tracer.has_value());
+    EXPECT_FALSE(tight.overall.path_tracer->within_budget);
+    EXPECT_EQ(tight.overall.path_tracer->spp, 256);
+    EXPECT_NE(tight.overall.sentence.find("not even the path tracer at 256 spp"), std::string::npos)
+        << tight.overall.sentence;
+
+    // below the halves' own HDR-FLIP: nothing recommended, nothing said to be not needed
+    recommendation noisy = recommend(variants, seen, {budget_metric::flip, 0.015}, ladder, 0.02);
+    ASSERT_TRUE(noisy.below_noise.has_value());
+    EXPECT_TRUE(noisy.overall.variant.empty());
+    EXPECT_FALSE(noisy.overall.within_budget);
+    EXPECT_FALSE(noisy.closest.has_value());
+    EXPECT_TRUE(noisy.not_needed.empty());
+    for (const auto& [name, m] : noisy.per_material) EXPECT_TRUE(m.variant.empty()) << name;
+    // at the halves' HDR-FLIP itself it is judged
+    EXPECT_FALSE(recommend(variants, seen, {budget_metric::flip, 0.02}, ladder, 0.02).below_noise);
 }
 
 // The cache key names the renderer's build: another build's reference is kept under another key.
