@@ -116,7 +116,8 @@ json scene_json(const scene_study& s) {
                   {"seconds", c.seconds},
                   {"flip_mean", c.error.flip_mean},
                   {"relmse", c.error.relmse ? json(*c.error.relmse) : json(nullptr)},
-                  {"relmse_corrected", c.error.relmse_corrected}};
+                  {"relmse_corrected", c.error.relmse_corrected},
+                  {"ssim", c.error.ssim}};
         if (!c.error.relmse) j["relmse_note"] = c.error.relmse_note;
         json per_material = json::object();
         for (const auto& [name, e] : c.per_material) {

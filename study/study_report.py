@@ -304,6 +304,16 @@ def scatter_chart(plt, scene, budget, charts, x_key, stem, x_label, title, symlo
                 xs += [x, x]
                 ys += [ys[-1], y]
             ax.plot(xs, ys, color="black", linewidth=1.2, zorder=2, label="Pareto front")
+        # the top of the ladder: the path tracer itself, one rung a render of so many spp
+        rungs = [(step["seconds"], plotted_error(step.get(METRICS[metric][0]), metric), step["spp"])
+                 for step in scene.get("convergence", [])]
+        rungs = [(x, y, spp) for x, y, spp in rungs if x > 0 and y is not None and y > 0]
+        if rungs:
+            ax.plot([r[0] for r in rungs], [r[1] for r in rungs], color="#555", linestyle=":", marker="s",
+                    markersize=4, zorder=2, label="the path tracer itself (a render of N spp per frame)")
+            for x, y, spp in rungs:
+                ax.annotate(f"{spp} spp", (x, y), xytext=(4, 3), textcoords="offset points", fontsize=7,
+                            color="#555", zorder=4)
     line = plotted_error(budget["value"], metric)
     if line > 0:
         ax.axhline(line, color="#c00000", linestyle="--", linewidth=1.2, zorder=1,
@@ -424,7 +434,7 @@ def make_charts(folder, results):
         name = s["name"]
         made[name] = {
             "frame": scatter_chart(plt, s, budget, charts, "frame_seconds", f"{name}_frame_error",
-                                   "per-frame shading time (s, median of repeats)",
+                                   "per-frame time (s): a trick's shading (median of repeats), the path tracer's render",
                                    f"{name}: per-frame time against error (ringed: on the Pareto front)",
                                    symlog=False),
             "precompute": scatter_chart(plt, s, budget, charts, "precompute_seconds", f"{name}_precompute_error",
