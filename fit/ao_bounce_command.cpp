@@ -51,6 +51,7 @@ nlohmann::json abc_json(const std::array<double, 3>& abc) {
 
 nlohmann::json fit_json(const ao_bounce_fit_result& f) {
     return {{"fitted", coefficients_json(f.fitted)},
+            {"sigma", sigma_json(f)},
             {"at_albedo",
              {{"albedo", f.albedo},
               {"published", abc_json(f.abc_published)},
@@ -68,6 +69,23 @@ nlohmann::json fit_json(const ao_bounce_fit_result& f) {
 }
 
 }  // namespace
+
+nlohmann::json sigma_json(const ao_bounce_fit_result& f) {
+    nlohmann::json j = nlohmann::json::object(), abc = nlohmann::json::object();
+    const char* names[6] = {"a_rho", "a_0", "b_rho", "b_0", "c_rho", "c_0"};
+    auto put = [](nlohmann::json& into, const std::string& name, double sigma, const char* why) {
+        into[name] = std::isfinite(sigma) ? nlohmann::json(sigma) : nlohmann::json(nullptr);
+        if (!std::isfinite(sigma)) into[name + "_note"] = why;
+    };
+    const char* why = f.rank_deficient ? "not determined: one albedo in the samples fixes only a, b, c at it"
+                                       : "not determined: the fit's covariance is singular";
+    for (size_t i = 0; i < 6; ++i) put(j, names[i], f.sigma[i], why);
+    for (size_t i = 0; i < 3; ++i)
+        put(abc, std::string(1, "abc"[i]), f.abc_sigma[i],
+            "not determined: the fit's covariance is singular");
+    j["at_albedo"] = abc;
+    return j;
+}
 
 fit_ao_bounce_result run_fit_ao_bounce(const fit_ao_bounce_options& o) {
     auto start = stopwatch_clock::now();

@@ -34,6 +34,10 @@ fit_ao_bounce_result run_fit_ao_bounce(const fit_ao_bounce_options& options);
 
 nlohmann::json to_json(const fit_ao_bounce_options& options, const fit_ao_bounce_result& result);
 
+/// The fit's formal standard errors: each coefficient's (null, with "<name>_note", where the samples
+/// do not determine it) and those of a, b, c at the fit's albedo ("at_albedo").
+nlohmann::json sigma_json(const ao_bounce_fit_result& fit);
+
 /// Writes `output` all or nothing and prints the verdict.
 void fit_ao_bounce_command(const fit_ao_bounce_options& options);
 

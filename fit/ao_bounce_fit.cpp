@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/error.h"
@@ -57,20 +58,48 @@ std::array<double, 3> abc_at(const gtao_coefficients& k, double rho) {
     return {k.a_rho * rho + k.a_0, k.b_rho * rho + k.b_0, k.c_rho * rho + k.c_0};
 }
 
+// The fit, and its parameters' covariance scaled by the residuals' variance RSS / (n - N) (all NaN
+// where Ceres finds it singular).
+template <int N>
+struct fit_outcome {
+    ceres::Solver::Summary summary;
+    std::array<double, N * N> covariance;
+};
+
 template <typename Residual, int N>
-ceres::Solver::Summary solve(const std::vector<ao_bounce_sample>& samples, double* parameters) {
+fit_outcome<N> solve(const std::vector<ao_bounce_sample>& samples, double* parameters) {
     ceres::Problem problem;
     for (const ao_bounce_sample& s : samples)
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 1, N>(new Residual{s}), nullptr,
                                  parameters);
     ceres::Solver::Options solver = tight_solver_options();
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver, &problem, &summary);
-    return summary;
+    fit_outcome<N> out;
+    ceres::Solve(solver, &problem, &out.summary);
+    ceres::Covariance::Options options;
+    options.algorithm_type = ceres::DENSE_SVD;  // N is 3 or 6: a rank-deficient fit is refused
+    ceres::Covariance covariance(options);
+    const std::vector<std::pair<const double*, const double*>> blocks{{parameters, parameters}};
+    if (samples.size() > size_t(N) && covariance.Compute(blocks, &problem) &&
+        covariance.GetCovarianceBlock(parameters, parameters, out.covariance.data())) {
+        double variance = 2 * out.summary.final_cost / double(samples.size() - size_t(N));  // cost: RSS / 2
+        for (double& c : out.covariance) c *= variance;
+    } else {
+        out.covariance.fill(std::numeric_limits<double>::quiet_NaN());
+    }
+    return out;
 }
 
 std::string abc_text(const std::array<double, 3>& abc) {
     return fmt::format("a {:.4f}, b {:.4f}, c {:.4f}", abc[0], abc[1], abc[2]);
+}
+
+// "a 1.2345 +- 0.0012, ..." (a sigma that is not determined: "not determined")
+std::string abc_text(const std::array<double, 3>& abc, const std::array<double, 3>& sigma) {
+    auto one = [](const char* name, double v, double s) {
+        return std::isfinite(s) ? fmt::format("{} {:.4f} +- {:.2g}", name, v, s)
+                                : fmt::format("{} {:.4f} (not determined)", name, v);
+    };
+    return one("a", abc[0], sigma[0]) + ", " + one("b", abc[1], sigma[1]) + ", " + one("c", abc[2], sigma[2]);
 }
 
 }  // namespace
@@ -153,20 +182,33 @@ ao_bounce_fit_result fit_ao_bounce(const std::vector<ao_bounce_sample>& samples)
     r.rank_deficient = hi - lo < 0.02;
 
     ceres::Solver::Summary summary;
+    const double not_determined = std::numeric_limits<double>::quiet_NaN();
+    r.sigma.fill(not_determined);
     if (r.rank_deficient) {
         // a, b, c at the one albedo; the paper's slopes kept, its constants moved to match
         std::array<double, 3> abc = abc_at(gtao_published, r.albedo);
         std::vector<ao_bounce_sample> at_albedo = samples;
         for (ao_bounce_sample& s : at_albedo) s.albedo = float(r.albedo);
-        summary = solve<bounce_residual_at_albedo, 3>(at_albedo, abc.data());
+        fit_outcome<3> fit = solve<bounce_residual_at_albedo, 3>(at_albedo, abc.data());
+        summary = fit.summary;
+        for (size_t i = 0; i < 3; ++i) r.abc_sigma[i] = std::sqrt(fit.covariance[i * 3 + i]);
         const gtao_coefficients& p = gtao_published;
         r.fitted = {p.a_rho, abc[0] - p.a_rho * r.albedo, p.b_rho, abc[1] - p.b_rho * r.albedo,
                     p.c_rho, abc[2] - p.c_rho * r.albedo};
     } else {
         const gtao_coefficients& p = gtao_published;
         double k[6] = {p.a_rho, p.a_0, p.b_rho, p.b_0, p.c_rho, p.c_0};
-        summary = solve<bounce_residual, 6>(samples, k);
+        fit_outcome<6> fit = solve<bounce_residual, 6>(samples, k);
+        summary = fit.summary;
         r.fitted = {k[0], k[1], k[2], k[3], k[4], k[5]};
+        auto cov = [&](size_t i, size_t j) { return fit.covariance[i * 6 + j]; };
+        for (size_t i = 0; i < 6; ++i) r.sigma[i] = std::sqrt(cov(i, i));
+        // a(rho) = a_rho rho + a_0: its variance at the mean albedo, the pair's covariance included
+        for (size_t i = 0; i < 3; ++i) {
+            size_t slope = 2 * i, constant = 2 * i + 1;
+            r.abc_sigma[i] = std::sqrt(r.albedo * r.albedo * cov(slope, slope) + cov(constant, constant) +
+                                       2 * r.albedo * cov(slope, constant));
+        }
     }
     r.summary = summary.BriefReport();
     r.converged = summary.termination_type == ceres::CONVERGENCE;
@@ -186,10 +228,11 @@ ao_bounce_fit_result fit_ao_bounce(const std::vector<ao_bounce_sample>& samples)
         "{}: RMS of AO' {:.4f} with the published coefficients, {:.4f} refitted ({} samples); at albedo "
         "{:.3f}: published {}, fitted {}{}",
         reproduced ? "reproduced" : "contradicted", r.rms_published, r.rms_fitted, r.samples, r.albedo,
-        abc_text(r.abc_published), abc_text(r.abc_fitted),
-        r.rank_deficient ? " (one albedo in the scene: only a, b, c at it are identifiable, the slopes in "
-                           "rho are the paper's)"
-                         : "");
+        abc_text(r.abc_published), abc_text(r.abc_fitted, r.abc_sigma),
+        r.rank_deficient
+            ? " (one albedo in the scene: only a, b, c at it are determined; the six coefficients "
+              "are not, and their slopes in rho are the paper's)"
+            : "");
     return r;
 }
 

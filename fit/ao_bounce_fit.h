@@ -53,7 +53,14 @@ struct ao_bounce_fit_result {
     bool rank_deficient = false;
     double albedo = 0;                                    // the albedo a, b, c below are given at (the mean)
     std::array<double, 3> abc_published{}, abc_fitted{};  // a, b, c at `albedo`
-    std::vector<double> albedos;                          // the distinct albedos (to 0.001) of the samples
+    // Formal standard errors (Ceres' covariance of the fit, scaled by the residuals' variance
+    // RSS / (n - parameters)): of a, b, c at `albedo`, and of the six coefficients in `fitted`'s
+    // order (a_rho, a_0, b_rho, b_0, c_rho, c_0). NaN where the samples do not determine it: every
+    // coefficient of a rank-deficient fit (one albedo), or all of them where the covariance is
+    // singular.
+    std::array<double, 3> abc_sigma{};
+    std::array<double, 6> sigma{};
+    std::vector<double> albedos;  // the distinct albedos (to 0.001) of the samples
     bool converged = false;
     std::string summary;  // Ceres' BriefReport
     std::string verdict;  // "reproduced: ..." or "contradicted: ...", with the numbers

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/version.h"
+#include "fit/ao_bounce_command.h"
 #include "renderer/build_identity.h"
 #include "study/study.h"
 
@@ -191,6 +192,7 @@ json scene_json(const scene_study& s) {
         };
         fits["ao_bounce"] = {{"published", coefficients(gtao_published)},
                              {"fitted", coefficients(f.fitted)},
+                             {"sigma", sigma_json(f)},
                              {"rms_published", f.rms_published},
                              {"rms_fitted", f.rms_fitted},
                              {"samples", f.samples},

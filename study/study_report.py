@@ -705,14 +705,17 @@ def fits_block(scene):
     ao = fits.get("ao_bounce")
     if ao:
         pub, fit = ao.get("published") or {}, ao.get("fitted") or {}
+        sigma = ao.get("sigma") or {}
         keys = ["a_rho", "a_0", "b_rho", "b_0", "c_rho", "c_0"]
         rows = "".join(f'<tr><td class="t">{coefficient_name(k)}</td>{cell(pub.get(k), digits=5)}'
-                       f"{cell(fit.get(k), fit.get(k + '_note') or 'not fitted', digits=5)}</tr>" for k in keys)
+                       f"{cell(fit.get(k), fit.get(k + '_note') or 'not fitted', digits=5)}"
+                       f"{cell(sigma.get(k), sigma.get(k + '_note') or 'not given', digits=2)}</tr>" for k in keys)
         rows += (f'<tr><td class="t">RMS of AO\u2032</td>{cell(ao.get("rms_published"), "not given")}'
-                 f'{cell(ao.get("rms_fitted"), "not given")}</tr>')
+                 f'{cell(ao.get("rms_fitted"), "not given")}<td></td></tr>')
+        columns = header(["coefficient", "published", "fitted", "formal \u03c3 of the fit"])
         out.append("<h3>GTAO multi-bounce: the paper's cubic refitted to this scene</h3>"
                    f"<p>{esc(ao.get('verdict', ''))} ({fmt_number(ao.get('samples'))} samples)</p>"
-                   f"<table>{header(['coefficient', 'published', 'fitted'])}<tbody>{rows}</tbody></table>")
+                   f"<table>{columns}<tbody>{rows}</tbody></table>")
     return "".join(out)
 
 

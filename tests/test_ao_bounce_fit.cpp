@@ -2,12 +2,14 @@
 // coefficients back; the published ones give zero error on their own samples; a real scene fits.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "fit/ao_bounce_fit.h"
+#include "renderer/rng.h"
 #include "tests/temp_files.h"
 
 namespace iblab {
@@ -64,6 +66,51 @@ TEST(ao_bounce_fit, one_albedo_fits_only_abc_at_it) {
     EXPECT_DOUBLE_EQ(r.fitted.a_rho, gtao_published.a_rho);
     EXPECT_NE(r.verdict.find("only a, b, c at it"), std::string::npos) << r.verdict;
     EXPECT_LT(r.rms_fitted, 1e-6);
+}
+
+// The formal standard errors are what the fitted values scatter by: over fits of samples with
+// Gaussian noise of known size, the spread of each determined value matches its mean sigma; with one
+// albedo, a, b, c at it have theirs and the six coefficients none.
+TEST(ao_bounce_fit, formal_sigmas_match_the_scatter_of_repeated_fits) {
+    const gtao_coefficients truth{1.7, -0.2, -4.1, 0.5, 2.4, 0.8};
+    auto check = [&](const std::vector<float>& albedos, bool one_albedo) {
+        pcg32 rng(21, uint64_t(albedos.size()));
+        constexpr int fits = 60;
+        std::vector<std::array<double, 9>> values(fits), sigmas(fits);  // the six, then a, b, c
+        for (int f = 0; f < fits; ++f) {
+            std::vector<ao_bounce_sample> samples = samples_of(truth, albedos);
+            for (ao_bounce_sample& s : samples) {  // Box-Muller, sigma 0.01
+                double u1 = std::max(double(to_unit_float(rng.next())), 1e-12),
+                       u2 = to_unit_float(rng.next());
+                s.target += float(0.01 * std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2));
+            }
+            ao_bounce_fit_result r = fit_ao_bounce(samples);
+            ASSERT_EQ(r.rank_deficient, one_albedo);
+            const gtao_coefficients& k = r.fitted;
+            values[size_t(f)] = {k.a_rho, k.a_0,           k.b_rho,         k.b_0,          k.c_rho,
+                                 k.c_0,   r.abc_fitted[0], r.abc_fitted[1], r.abc_fitted[2]};
+            for (size_t i = 0; i < 6; ++i) sigmas[size_t(f)][i] = r.sigma[i];
+            for (size_t i = 0; i < 3; ++i) sigmas[size_t(f)][6 + i] = r.abc_sigma[i];
+        }
+        for (size_t i = 0; i < 9; ++i) {
+            double mean = 0, spread = 0, sigma = 0;
+            for (int f = 0; f < fits; ++f) mean += values[size_t(f)][i] / fits;
+            for (int f = 0; f < fits; ++f) {
+                spread += (values[size_t(f)][i] - mean) * (values[size_t(f)][i] - mean) / (fits - 1);
+                sigma += sigmas[size_t(f)][i] / fits;
+            }
+            spread = std::sqrt(spread);
+            if (one_albedo && i < 6) {
+                EXPECT_TRUE(std::isnan(sigma)) << "coefficient " << i << " is not determined by one albedo";
+                continue;
+            }
+            ASSERT_TRUE(std::isfinite(sigma) && sigma > 0) << i;
+            EXPECT_GT(sigma / spread, 0.7) << "value " << i << ": sigma " << sigma << ", spread " << spread;
+            EXPECT_LT(sigma / spread, 1.4) << "value " << i << ": sigma " << sigma << ", spread " << spread;
+        }
+    };
+    check({0.3f, 0.5f, 0.7f, 0.9f}, false);
+    check({0.8f}, true);
 }
 
 TEST(ao_bounce_fit, too_few_samples_is_an_error) {
