@@ -159,14 +159,18 @@ json scene_json(const scene_study& s) {
             parts.push_back({{"name", p.name},
                              {"value", p.value},
                              {"standard_error", p.standard_error},
+                             {"signed_mean", p.signed_mean},
                              {"description", p.description}});
-        decomposition.push_back({{"material", d.material},
-                                 {"type", d.type},
-                                 {"metric", "relmse"},
-                                 {"variant", d.variant},
-                                 {"total", d.total},
-                                 {"parts", parts},
-                                 {"unexplained", d.unexplained}});
+        json row = {{"material", d.material},
+                    {"type", d.type},
+                    {"metric", "relmse"},
+                    {"variant", d.variant},
+                    {"total", d.total},
+                    {"parts", parts},
+                    {"unexplained", d.unexplained},
+                    {"signed_total", d.signed_total}};
+        if (!d.cancellation.empty()) row["cancellation"] = d.cancellation;
+        decomposition.push_back(row);
     }
     json per_material = json::object();
     for (const auto& [name, r] : s.advice.per_material) per_material[name] = recommended_json(r);

@@ -399,13 +399,13 @@ def decomposition_chart(plt, scene, charts, stem):
             else:
                 down += value
         if d["unexplained"] is not None:
-            handles.setdefault("unexplained rest (total \u2212 parts)",
+            handles.setdefault("cross terms (total \u2212 the parts' relMSEs)",
                                ax.bar(1, d["unexplained"], 0.8, color="#bbbbbb", hatch="//", edgecolor="#555555"))
         if d["total"] is not None:
             handles.setdefault("total", ax.bar(2, d["total"], 0.8, color="none", edgecolor="black", linewidth=1.2))
         ax.axhline(0, color="black", linewidth=0.8)
         ax.set_xticks([0, 1, 2])
-        ax.set_xticklabels(["parts", "rest", "total"], fontsize=8)
+        ax.set_xticklabels(["parts", "cross", "total"], fontsize=8)
         ax.set_title(f"{d['material']} ({d.get('type', '')})", fontsize=9)
         ax.tick_params(axis="y", labelsize=8)
         ax.grid(True, axis="y", alpha=0.25)
@@ -671,20 +671,28 @@ def decomposition_table(scene):
     rows = []
     for d in scene["decomposition"]:
         known = [p["value"] for p in d["parts"] if p["value"] is not None]
+        signed = [p.get("signed_mean") for p in d["parts"] if p.get("signed_mean") is not None]
         for p in d["parts"]:
             rows.append("<tr>" + text_cell(d["material"]) + text_cell(p["name"]) + cell(p["value"], p.get("value_note"))
-                        + text_cell(p.get("description", "")) + "</tr>")
+                        + cell(p.get("signed_mean"), "not given") + text_cell(p.get("description", "")) + "</tr>")
         rows.append('<tr class="sum">' + text_cell(d["material"]) + text_cell("sum of the parts")
-                    + cell(sum(known) if known else None, "no part has a value") + text_cell("") + "</tr>")
+                    + cell(sum(known) if known else None, "no part has a value")
+                    + cell(sum(signed) if signed else None, "not given") + text_cell("") + "</tr>")
         rows.append('<tr class="sum">' + text_cell(d["material"]) + text_cell("total")
-                    + cell(d["total"], d.get("total_note")) + text_cell("the best per-pixel variant's error") + "</tr>")
-        rows.append('<tr class="sum">' + text_cell(d["material"]) + text_cell("unexplained rest")
-                    + cell(d["unexplained"], d.get("unexplained_note"))
-                    + text_cell("total \u2212 sum of the parts (negative: the parts overlap)") + "</tr>")
+                    + cell(d["total"], d.get("total_note")) + cell(d.get("signed_total"), "not given")
+                    + text_cell("the best per-pixel variant's error; the signed means add up to it") + "</tr>")
+        rows.append('<tr class="sum">' + text_cell(d["material"]) + text_cell("cross terms")
+                    + cell(d["unexplained"], d.get("unexplained_note")) + text_cell("")
+                    + text_cell("total \u2212 sum of the parts' relMSEs (negative: the parts cancel)") + "</tr>")
     if not rows:
         return "<p>No decomposition for this scene.</p>"
     metric = scene["decomposition"][0].get("metric", "relmse")
-    return (f'<table class="sortable">{header(["material", "part", metric, "what it is"])}'
+    notes = "".join(f"<p><b>{esc(d['material'])}</b>: {esc(d['cancellation'])}.</p>"
+                    for d in scene["decomposition"] if d.get("cancellation"))
+    intro = ("<p>Each material's error as a chain of images from the variant to the reference, one "
+             "approximation removed at each step: the steps' signed means (of d / \u221a(R\u00b2 + 0.01)) add up "
+             "exactly to the total's; their relMSEs do not (the cross terms).</p>")
+    return (intro + notes + f'<table class="sortable">{header(["material", "step", metric, "signed mean", "what it is"])}'
             f'<tbody>{"".join(rows)}</tbody></table>')
 
 

@@ -70,6 +70,16 @@ TEST(study, a_small_study_end_to_end) {
     EXPECT_TRUE(std::any_of(s.variants.begin(), s.variants.end(),
                             [&](const variant_result& v) { return v.spec.id == s.recommended_combination; }));
     EXPECT_EQ(s.decomposition.size(), s.materials.size());
+    // each row is a chain from the variant to the reference: its steps' signed means add up to the
+    // total's, and the last step is the interreflection
+    for (const decomposition_row& row : s.decomposition) {
+        double sum = 0;
+        for (const decomposition_part& p : row.parts) sum += p.signed_mean;
+        EXPECT_NEAR(sum, row.signed_total, 1e-5 + 1e-5 * std::abs(row.signed_total)) << row.material;
+        EXPECT_GT(std::abs(row.signed_total), 1e-4) << row.material;  // the variants are not exact here
+        ASSERT_FALSE(row.parts.empty());
+        EXPECT_EQ(row.parts.back().name, "interreflection") << row.material;
+    }
     EXPECT_TRUE(s.fresnel_fit.has_value());
     // the bunny and the ground are Lambertian: GTAO's cubic refitted beside the published one
     ASSERT_TRUE(s.ao_bounce_fit.has_value());
