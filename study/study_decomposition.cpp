@@ -84,10 +84,12 @@ std::string cancellation(const decomposition_row& row) {
            large = std::max(up->signed_mean, -down->signed_mean);
     if (small < 0.2 * large || large < 1e-3) return "";
     return fmt::format(
-        "{} brightens ({:+.3g}) where {} darkens ({:+.3g}): they cancel in part, so the total's signed mean "
-        "is "
-        "{:+.3g}, and the parts' relMSEs add up to more than the total's (the cross terms are negative)",
-        up->name, up->signed_mean, down->name, down->signed_mean, row.signed_total);
+        "{} brightens ({:+.3g}) where {} darkens ({:+.3g}): they cancel in part, so the total's "
+        "signed mean is {:+.3g}{}",
+        up->name, up->signed_mean, down->name, down->signed_mean, row.signed_total,
+        row.unexplained < 0 ? ", and the parts' relMSEs add up to more than the total's (the cross "
+                              "terms are negative)"
+                            : "");
 }
 
 }  // namespace
