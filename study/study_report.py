@@ -341,6 +341,53 @@ def scatter_chart(plt, scene, budget, charts, x_key, stem, x_label, title, symlo
     return path
 
 
+def material_ladder_chart(plt, scene, budget, charts, stem):
+    """Per material: its error against the per-frame time, every variant a point and the path
+    tracer's rungs a labelled line, the budget across: the ladder of models for that material."""
+    materials = [m["name"] for m in scene["materials"]]
+    metric = budget["metric"]
+    key = METRICS[metric][0]
+    if not materials:
+        return None
+    columns = min(3, len(materials))
+    rows = (len(materials) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(4.1 * columns, 3.3 * rows), squeeze=False)
+    for ax, name in zip(axes.flat, materials):
+        points = [(v["frame_seconds"], plotted_error((v["error"]["per_material"].get(name) or {}).get(key), metric))
+                  for v in scene["variants"]]
+        points = [(x, y) for x, y in points if x > 0 and y is not None and y > 0]
+        if points:
+            ax.scatter([p[0] for p in points], [p[1] for p in points], s=14, color="#1f77b4", zorder=3,
+                       label="the variants")
+        rungs = [(step["seconds"], plotted_error((step.get("per_material") or {}).get(name, {}).get(key), metric),
+                  step["spp"]) for step in scene.get("convergence", [])]
+        rungs = [(x, y, spp) for x, y, spp in rungs if x > 0 and y is not None and y > 0]
+        if rungs:
+            ax.plot([r[0] for r in rungs], [r[1] for r in rungs], color="#555", linestyle=":", marker="s",
+                    markersize=3, zorder=2, label="the path tracer")
+            for x, y, spp in rungs:
+                ax.annotate(f"{spp}", (x, y), xytext=(3, 2), textcoords="offset points", fontsize=6.5, color="#555")
+        line = plotted_error(budget["value"], metric)
+        if line > 0:
+            ax.axhline(line, color="#c00000", linestyle="--", linewidth=1, label="budget")
+        if points or rungs:
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+        ax.set_title(name, fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, which="both", alpha=0.25)
+    for ax in list(axes.flat)[len(materials):]:
+        ax.axis("off")
+    axes[0][0].legend(fontsize=7)
+    fig.supxlabel("per-frame time (s; the path tracer's rungs labelled with their spp)", fontsize=9)
+    fig.supylabel(axis_label(metric), fontsize=9)
+    fig.suptitle(f"{scene['name']}: each material's ladder of models", fontsize=11)
+    fig.tight_layout()
+    path = save_chart(fig, charts, stem)
+    plt.close(fig)
+    return path
+
+
 def convergence_chart(plt, scene, charts, stem):
     ladder = scene["convergence"]
     ref = scene["reference"]
@@ -441,6 +488,7 @@ def make_charts(folder, results):
                                         "precomputation time (s; linear near 0)",
                                         f"{name}: precomputation time against error", symlog=True),
             "convergence": convergence_chart(plt, s, charts, f"{name}_convergence"),
+            "materials": material_ladder_chart(plt, s, budget, charts, f"{name}_material_ladders"),
             "decomposition": decomposition_chart(plt, s, charts, f"{name}_decomposition"),
         }
     return made
@@ -744,6 +792,7 @@ def scene_section(results, scene, charts, budget, folder):
 <p class="dim">materials: {esc(materials) or "none"}</p>
 <h3>Speed against accuracy</h3>
 {fig("frame", "per-frame time against error")}
+{fig("materials", "each material's error against per-frame time, the path tracer's rungs beside the variants")}
 {fig("precompute", "precomputation time against error")}
 <h3>The variants</h3>
 <p class="dim">Click a column header to sort. Times are this CPU's; the GPU work per pixel does not depend on it.</p>
