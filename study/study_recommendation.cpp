@@ -83,9 +83,8 @@ recommended choose(const std::vector<variant_result>& variants, const study_budg
             fmt::format("nothing meets {}{}; the closest is {}", budget_text(budget), where, near_text);
     else if (traced->within_budget)
         sentence = fmt::format(
-            "no real-time trick meets {}{}; the path tracer does from {} spp: {} {:.3g}{} at {:.3g} s per "
-            "frame "
-            "on this CPU. The closest trick is {}",
+            "no real-time trick meets {}{}; the path tracer does from {} spp: {} {:.3g}{} at {:.3g} s "
+            "per frame on this CPU. The closest trick is {}",
             budget_text(budget), where, traced->spp, metric_label(budget.metric), traced->error, where,
             traced->seconds, near_text);
     else
