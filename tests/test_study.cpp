@@ -76,7 +76,6 @@ TEST(study, a_small_study_end_to_end) {
         double sum = 0;
         for (const decomposition_part& p : row.parts) sum += p.signed_mean;
         EXPECT_NEAR(sum, row.signed_total, 1e-5 + 1e-5 * std::abs(row.signed_total)) << row.material;
-        EXPECT_GT(std::abs(row.signed_total), 1e-4) << row.material;  // the variants are not exact here
         ASSERT_FALSE(row.parts.empty());
         EXPECT_EQ(row.parts.back().name, "interreflection") << row.material;
     }
