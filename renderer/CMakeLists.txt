@@ -1,5 +1,3 @@
-# The ground truth's path tracer: BVH (the one Embree file), sampling, BSDFs, integrators, the
-# render and its checkpoints, merges of sample ranges.
 # The renderer's build identity (build_identity.h), rehashed whenever one of its sources changes.
 file(GLOB identity_sources CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/core/*.cpp ${PROJECT_SOURCE_DIR}/core/*.h ${PROJECT_SOURCE_DIR}/core/*.in
@@ -17,6 +15,8 @@ add_custom_command(OUTPUT ${identity_cpp}
   COMMENT "Hashing the renderer's sources"
   VERBATIM)
 
+# The ground truth's path tracer: BVH (the one Embree file), sampling, BSDFs, integrators, the
+# render and its checkpoints, merges of sample ranges.
 add_library(iblab_renderer
   bsdf.cpp bvh.cpp env_sampling.cpp integrator.cpp merge_command.cpp render.cpp render_command.cpp
   render_state.cpp rng.cpp sampling.cpp ${identity_cpp})

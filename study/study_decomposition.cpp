@@ -103,8 +103,7 @@ std::vector<decomposition_row> decompose(const scene& s, const bvh& accel, const
     context ctx{s, accel, ref, fit, store, {}, {}, {}};
     const float inv_pi_f = float(inv_pi);
     for (const material_coverage& m : seen) {
-        ctx.mask.assign(ref.material_id.data.size(), 0);
-        for (size_t p = 0; p < ctx.mask.size(); ++p) ctx.mask[p] = ref.material_id.data[p] == float(m.index);
+        ctx.mask = material_mask(ref.material_id, m.index);
         ctx.made.clear();
         const variant_result* best = nullptr;
         for (const variant_result& v : variants)
@@ -113,8 +112,11 @@ std::vector<decomposition_row> decompose(const scene& s, const bvh& accel, const
                  v.per_material.at(m.name).relmse_corrected < best->per_material.at(m.name).relmse_corrected))
                 best = &v;
         if (!best) continue;
-        decomposition_row row{m.name, to_string(m.type), best->spec.id,
-                              best->per_material.at(m.name).relmse_corrected};
+        decomposition_row row;
+        row.material = m.name;
+        row.type = to_string(m.type);
+        row.variant = best->spec.id;
+        row.total = best->per_material.at(m.name).relmse_corrected;
         // the chain from the variant to the reference, one approximation removed at each step
         halves at{&best->beauty, &best->beauty};
         auto step_to = [&](const std::string& name, halves to, const std::string& description) {

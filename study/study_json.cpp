@@ -76,7 +76,8 @@ json recommended_json(const recommended& r) {
               {"within_budget", r.within_budget},
               {"sentence", r.sentence}};
     if (r.variant.empty())
-        j["variant_note"] = "nothing recommended: the budget is below the reference's noise";
+        j["variant_note"] =
+            "nothing recommended: " + (r.sentence.empty() ? "no variant was measured on it" : r.sentence);
     if (r.path_tracer)
         j["path_tracer"] = {{"spp", r.path_tracer->spp},
                             {"seconds", r.path_tracer->seconds},
@@ -113,19 +114,11 @@ json scene_json(const scene_study& s) {
           {"direct_exr", image_path(s, "direct.exr")}}}};
     json convergence = json::array();
     for (const convergence_point& c : s.convergence) {
-        json j = {{"spp", c.spp},
-                  {"seconds", c.seconds},
-                  {"flip_mean", c.error.flip_mean},
-                  {"relmse", c.error.relmse ? json(*c.error.relmse) : json(nullptr)},
-                  {"relmse_corrected", c.error.relmse_corrected},
-                  {"ssim", c.error.ssim}};
-        if (!c.error.relmse) j["relmse_note"] = c.error.relmse_note;
+        json j = errors_json(c.error, false);
+        j["spp"] = c.spp;
+        j["seconds"] = c.seconds;
         json per_material = json::object();
-        for (const auto& [name, e] : c.per_material) {
-            json m = {{"flip_mean", e.flip_mean}, {"relmse", e.relmse ? json(*e.relmse) : json(nullptr)}};
-            if (!e.relmse) m["relmse_note"] = e.relmse_note;
-            per_material[name] = m;
-        }
+        for (const auto& [name, e] : c.per_material) per_material[name] = errors_json(e, false);
         j["per_material"] = per_material;
         convergence.push_back(j);
     }

@@ -155,10 +155,10 @@ def check_results(folder, results):
         chosen = overall.get("variant")
         if chosen is not None and chosen not in ids:
             raise ReportError(f"{where}.recommendation.overall.variant {chosen!r} is no variant of the scene")
-        traced = overall.get("path_tracer")
-        if traced is not None:
+        if overall.get("path_tracer") is not None:
+            traced = need(overall, "path_tracer", where + ".recommendation.overall", dict)
             w = where + ".recommendation.overall.path_tracer"
-            need_number(need(overall, "path_tracer", where + ".recommendation.overall", dict), "spp", w)
+            need_number(traced, "spp", w)
             need_number(traced, "seconds", w)
             need(traced, "within_budget", w, bool)
         closest = rec.get("closest")
@@ -272,6 +272,27 @@ def variant_number(scene):
     return {v["id"]: i + 1 for i, v in enumerate(scene["variants"])}
 
 
+def ladder_rungs(scene, metric, material=None):
+    """The path tracer's rungs as (seconds, plotted error, spp), over the objects or one material."""
+    key = METRICS[metric][0]
+    rungs = []
+    for step in scene.get("convergence", []):
+        errors = step if material is None else (step.get("per_material") or {}).get(material, {})
+        rungs.append((step["seconds"], plotted_error(errors.get(key), metric), step["spp"]))
+    return [(x, y, spp) for x, y, spp in rungs if x > 0 and y is not None and y > 0]
+
+
+def plot_ladder(ax, rungs, label, suffix, markersize, fontsize):
+    """The rungs as a dotted line, each labelled with its spp."""
+    if not rungs:
+        return
+    ax.plot([r[0] for r in rungs], [r[1] for r in rungs], color="#555", linestyle=":", marker="s",
+            markersize=markersize, zorder=2, label=label)
+    for x, y, spp in rungs:
+        ax.annotate(f"{spp}{suffix}", (x, y), xytext=(4, 3), textcoords="offset points", fontsize=fontsize,
+                    color="#555", zorder=4)
+
+
 def scatter_chart(plt, scene, budget, charts, x_key, stem, x_label, title, symlog):
     """Error against a time, every variant a numbered point (the legend names it), the front, the budget."""
     metric = budget["metric"]
@@ -305,15 +326,8 @@ def scatter_chart(plt, scene, budget, charts, x_key, stem, x_label, title, symlo
                 ys += [ys[-1], y]
             ax.plot(xs, ys, color="black", linewidth=1.2, zorder=2, label="Pareto front")
         # the top of the ladder: the path tracer itself, one rung a render of so many spp
-        rungs = [(step["seconds"], plotted_error(step.get(METRICS[metric][0]), metric), step["spp"])
-                 for step in scene.get("convergence", [])]
-        rungs = [(x, y, spp) for x, y, spp in rungs if x > 0 and y is not None and y > 0]
-        if rungs:
-            ax.plot([r[0] for r in rungs], [r[1] for r in rungs], color="#555", linestyle=":", marker="s",
-                    markersize=4, zorder=2, label="the path tracer itself (a render of N spp per frame)")
-            for x, y, spp in rungs:
-                ax.annotate(f"{spp} spp", (x, y), xytext=(4, 3), textcoords="offset points", fontsize=7,
-                            color="#555", zorder=4)
+        plot_ladder(ax, ladder_rungs(scene, metric), "the path tracer itself (a render of N spp per frame)",
+                    " spp", 4, 7)
     line = plotted_error(budget["value"], metric)
     if line > 0:
         ax.axhline(line, color="#c00000", linestyle="--", linewidth=1.2, zorder=1,
@@ -359,14 +373,8 @@ def material_ladder_chart(plt, scene, budget, charts, stem):
         if points:
             ax.scatter([p[0] for p in points], [p[1] for p in points], s=14, color="#1f77b4", zorder=3,
                        label="the variants")
-        rungs = [(step["seconds"], plotted_error((step.get("per_material") or {}).get(name, {}).get(key), metric),
-                  step["spp"]) for step in scene.get("convergence", [])]
-        rungs = [(x, y, spp) for x, y, spp in rungs if x > 0 and y is not None and y > 0]
-        if rungs:
-            ax.plot([r[0] for r in rungs], [r[1] for r in rungs], color="#555", linestyle=":", marker="s",
-                    markersize=3, zorder=2, label="the path tracer")
-            for x, y, spp in rungs:
-                ax.annotate(f"{spp}", (x, y), xytext=(3, 2), textcoords="offset points", fontsize=6.5, color="#555")
+        rungs = ladder_rungs(scene, metric, name)
+        plot_ladder(ax, rungs, "the path tracer", "", 3, 6.5)
         line = plotted_error(budget["value"], metric)
         if line > 0:
             ax.axhline(line, color="#c00000", linestyle="--", linewidth=1, label="budget")
