@@ -35,12 +35,16 @@ nlohmann::json to_json(const approx_command_result& r) {
           {"ao_rays", o.ao_rays},
           {"style", to_string(o.style)},
           {"shading", to_string(o.shading)},
-          {"eval", to_string(o.eval)}}},
+          {"eval", to_string(o.eval)},
+          {"lookup", to_string(o.lookup.filter)},
+          {"max_anisotropy", o.lookup.max_anisotropy},
+          {"lod_bias", o.lookup.lod_bias}}},
         {"seed", o.seed},
         {"seconds_sh_projection", frame.seconds_sh_projection},
         {"seconds_convolution", frame.seconds_convolution},
         {"seconds_ao_bake", frame.seconds_ao_bake},
         {"seconds_glossy_prefilter", frame.seconds_glossy_prefilter},
+        {"seconds_mip_chains", frame.seconds_mip_chains},
         {"seconds_shading", frame.seconds_shading},
     };
 }

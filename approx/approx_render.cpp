@@ -1,5 +1,6 @@
 #include "approx/approx_render.h"
 
+#include <fmt/core.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -12,7 +13,9 @@
 #include "approx/fresnel_schlick.h"
 #include "approx/glossy_prefilter.h"
 #include "approx/irradiance_convolve.h"
+#include "approx/ray_differentials.h"
 #include "approx/sh9.h"
+#include "core/error.h"
 #include "core/stopwatch.h"
 #include "renderer/integrator.h"
 #include "renderer/render.h"
@@ -45,10 +48,12 @@ float ambient_occlusion(const scene& s, const bvh& accel, const approx_options& 
     return 1;
 }
 
-vec3 irradiance(const scene& s, const approx_options& o, const approx_precomputation& pre, vec3 n) {
+vec3 irradiance(const scene& s, const approx_options& o, const approx_precomputation& pre, vec3 n,
+                const direction_differential& dn) {
     switch (o.irradiance) {
         case irradiance_source::sh9: return sh9_irradiance(pre.light, n, pre.window);
-        case irradiance_source::map: return sample_bilinear(pre.irradiance_map, n);
+        case irradiance_source::map:
+            return sample_filtered(pre.irradiance_map, pre.irradiance_mips, n, dn, o.lookup);
         case irradiance_source::exact: return convolved_irradiance(s.env, n);
     }
     return vec3(0);
@@ -69,12 +74,28 @@ shading_vectors vectors_at(vec3 wo, vec3 n, vec3 etas, const approx_options& o) 
     return v;
 }
 
+// How the reflection and refraction vectors change across the film, for filtered lookups.
+struct vector_differentials {
+    direction_differential reflected;
+    std::array<direction_differential, 3> refracted;
+};
+
+// One map and the filter its lookups take.
+struct env_lookup {
+    const envmap& map;
+    const std::vector<envmap>& coarser;
+    const lookup_settings& settings;
+    vec3 operator()(vec3 dir, const direction_differential& d) const {
+        return sample_filtered(map, coarser, dir, d, settings);
+    }
+};
+
 // The lecture's refraction shader: mix(env(refract), env(reflect), F), channel by channel.
-vec3 refraction_mapping(const envmap& env, const shading_vectors& v) {
-    vec3 reflected = sample_bilinear(env, v.reflected), result;
+vec3 refraction_mapping(const env_lookup& env, const shading_vectors& v, const vector_differentials& dv) {
+    vec3 reflected = env(v.reflected, dv.reflected), result;
     for (int c = 0; c < 3; ++c) {
         vec3 t = v.refracted[size_t(c)];
-        float transmitted = is_black(t) ? 0 : sample_bilinear(env, normalize(t))[c];
+        float transmitted = is_black(t) ? 0 : env(normalize(t), dv.refracted[size_t(c)])[c];
         result[c] = transmitted * (1 - v.fresnel[c]) + reflected[c] * v.fresnel[c];
     }
     return result;
@@ -105,13 +126,45 @@ vec3 toon(const approx_options& o, const approx_precomputation& pre, const surfa
     return (sf.base_color * diffuse + vec3(specular)) * edge;
 }
 
+// The derivatives of the vectors `v` of the lecture's shaders across the film: of GLSL's reflect
+// and refract of the ray's direction about n (per pixel), or of their interpolation (per vertex).
+vector_differentials differentiate_vectors(const approx_frame& frame, const hit& h, const shading_vectors& v,
+                                           vec3 i, vec3 n, vec3 etas, const direction_differential& di,
+                                           const surface_differential& sd) {
+    vector_differentials out;
+    if (frame.options.eval == evaluation::vertex) {
+        const auto& tri = frame.s.meshes[size_t(h.mesh)].triangles[size_t(h.triangle)];
+        const auto& at = frame.vertex_vectors[size_t(h.mesh)];
+        const shading_vectors &a = at[tri[0]], &b = at[tri[1]], &c = at[tri[2]];
+        vec2 uv{h.u, h.v};
+        out.reflected = interpolated_differential(a.reflected, b.reflected, c.reflected, uv, sd);
+        for (size_t k = 0; k < 3; ++k)
+            out.refracted[k] =
+                interpolated_differential(a.refracted[k], b.refracted[k], c.refracted[k], uv, sd);
+        return out;
+    }
+    float side = dot(n, sd.ns) < 0 ? -1.0f : 1.0f;  // n is the interpolated normal or its opposite
+    direction_differential dn{sd.dndx * side, sd.dndy * side};
+    out.reflected = reflect_differential(i, n, di, dn);
+    for (int c = 0; c < 3; ++c)
+        if (!is_black(v.refracted[size_t(c)]))
+            out.refracted[size_t(c)] = refract_differential(i, n, etas[c], di, dn);
+    return out;
+}
+
 // The colour of camera ray r, given what it hits.
 vec3 shade_hit(const approx_frame& frame, const ray& r, const std::optional<hit>& h, sampler& rng) {
     const scene& s = frame.s;
     const bvh& accel = frame.accel;
     const approx_options& o = frame.options;
     const approx_precomputation& pre = frame.pre;
-    if (!h) return sample_bilinear(s.env, r.direction);
+    const bool filtered = o.lookup.filter != lookup_filter::bilinear;
+    const env_lookup env{s.env, pre.env_mips, o.lookup};
+    direction_differential di;  // of the camera ray's direction, where lookups are filtered
+    if (filtered)
+        di =
+            camera_ray_differential(s.camera, s.film, r.direction, frame.tan_half_fov, 1 / float(frame.grid));
+    if (!h) return env(r.direction, di);
     vec3 wo = -r.direction;
     surface sf = make_surface(s, *h, wo);
     if (o.style == shading_style::toon) {
@@ -119,10 +172,16 @@ vec3 shade_hit(const approx_frame& frame, const ray& r, const std::optional<hit>
         return toon(o, pre, sf, wo);
     }
     const material& m = s.materials[size_t(s.meshes[size_t(h->mesh)].material)];
-    auto vectors = [&] {
+    surface_differential sd{};
+    if (filtered) sd = hit_differential(s, *h, r, di);
+    // the lecture's vectors, and how they change across the film
+    auto vectors = [&]() -> std::pair<shading_vectors, vector_differentials> {
         vec3 n = dot(wo, sf.ns) >= 0 ? sf.ns : -sf.ns;  // the lecture's shaders see the outside only
-        return o.eval == evaluation::vertex ? interpolated_vectors(s, frame, *h)
-                                            : vectors_at(wo, n, material_etas(m, o), o);
+        vec3 etas = material_etas(m, o);
+        shading_vectors v =
+            o.eval == evaluation::vertex ? interpolated_vectors(s, frame, *h) : vectors_at(wo, n, etas, o);
+        if (!filtered) return {v, {}};
+        return {v, differentiate_vectors(frame, *h, v, r.direction, n, etas, di, sd)};
     };
     switch (m.type) {
         case material_type::lambertian: {
@@ -130,16 +189,28 @@ vec3 shade_hit(const approx_frame& frame, const ray& r, const std::optional<hit>
             vec3 visibility(ao);
             if (o.ao_multibounce)
                 for (int c = 0; c < 3; ++c) visibility[c] = gtao_multibounce(ao, sf.base_color[c]);
-            vec3 diffuse = sf.base_color * inv_pi * visibility * irradiance(s, o, pre, sf.ns);
+            float side = dot(sf.ns, sd.ns) < 0 ? -1.0f : 1.0f;
+            direction_differential dn{sd.dndx * side, sd.dndy * side};
+            vec3 diffuse = sf.base_color * inv_pi * visibility * irradiance(s, o, pre, sf.ns, dn);
             if (o.shading == lambertian_shading::diffuse) return diffuse;
             // ao+reflect: the lecture's sum, the reflection map weighted by the Fresnel ratio
-            shading_vectors v = vectors();
-            return diffuse + v.fresnel * sample_bilinear(s.env, v.reflected);
+            auto [v, dv] = vectors();
+            return diffuse + v.fresnel * env(v.reflected, dv.reflected);
         }
-        case material_type::mirror: return sf.base_color * sample_bilinear(s.env, vectors().reflected);
-        case material_type::glossy:
-            return sf.base_color * sample_bilinear(pre.glossy.at(m.alpha), vectors().reflected);
-        case material_type::dielectric: return refraction_mapping(s.env, vectors()) * sf.base_color;
+        case material_type::mirror: {
+            auto [v, dv] = vectors();
+            return sf.base_color * env(v.reflected, dv.reflected);
+        }
+        case material_type::glossy: {
+            auto [v, dv] = vectors();
+            const env_lookup glossy{pre.glossy.at(m.alpha),
+                                    filtered ? pre.glossy_mips.at(m.alpha) : pre.env_mips, o.lookup};
+            return sf.base_color * glossy(v.reflected, dv.reflected);
+        }
+        case material_type::dielectric: {
+            auto [v, dv] = vectors();
+            return refraction_mapping(env, v, dv) * sf.base_color;
+        }
     }
     return vec3(0);
 }
@@ -223,12 +294,30 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
             pre.glossy.emplace(m.alpha, prefilter_glossy(s.env, m.alpha));
     }
     pre.seconds_glossy_prefilter = seconds_since(start);
+    if (lecture) make_mip_chains(s, o, pre);
     return pre;
+}
+
+void make_mip_chains(const scene& s, const approx_options& o, approx_precomputation& pre) {
+    if (o.lookup.filter == lookup_filter::bilinear) return;
+    auto start = stopwatch_clock::now();
+    pre.env_mips = coarser_mip_levels(s.env);
+    if (!pre.irradiance_map.texels.empty()) pre.irradiance_mips = coarser_mip_levels(pre.irradiance_map);
+    for (const auto& [alpha, map] : pre.glossy) pre.glossy_mips[alpha] = coarser_mip_levels(map);
+    pre.seconds_mip_chains = seconds_since(start);
 }
 
 approx_frame begin_frame(const scene& s, const bvh& accel, const approx_options& o,
                          const approx_precomputation& pre) {
-    approx_frame frame{s, accel, o, pre, {}, std::tan(s.camera.yfov / 2)};
+    approx_frame frame{s, accel, o, pre, {}, std::tan(s.camera.yfov / 2), 0};
+    if (o.lookup.filter != lookup_filter::bilinear) {
+        frame.grid = int(std::lround(std::sqrt(double(o.spp))));
+        if (frame.grid * frame.grid != o.spp)
+            throw error("--spp",
+                        fmt::format("{} is no square: --lookup {} samples a k x k grid over the pixel, as "
+                                    "a GPU supersamples (1, 4, 9, 16, ...)",
+                                    o.spp, to_string(o.lookup.filter)));
+    }
     if (o.style == shading_style::lecture && o.eval == evaluation::vertex)
         for (const mesh& m : s.meshes) {
             // what the vertex shader computes, seen from the camera
@@ -248,6 +337,19 @@ namespace {
 
 vec3 shade(const approx_frame& frame, const ray& r, sampler& rng) {
     return shade_hit(frame, r, frame.accel.intersect(r), rng);
+}
+
+// Sample i's camera ray: the ground truth's, through the film point of draw 0 of the pixel's
+// stream; or, with filtered lookups, through the centre of cell i of the k x k grid over the pixel
+// (draw 0 still taken, so that what follows reads the same draws).
+ray sample_ray(const approx_frame& frame, sampler& pixel, int x, int y, int i) {
+    ray r = camera_ray(frame.s, pixel, x, y, frame.tan_half_fov);
+    if (frame.grid == 0) return r;
+    const float k = float(frame.grid);
+    float fx = (float(i % frame.grid) + 0.5f) / k, fy = (float(i / frame.grid) + 0.5f) / k;
+    r.direction =
+        camera_direction(frame.s.camera, frame.s.film, float(x) + fx, float(y) + fy, frame.tan_half_fov);
+    return r;
 }
 
 // The pixels of a block of up to 4 x 4, each sample's camera rays traced as one coherent packet:
@@ -274,7 +376,7 @@ void shade_block(const approx_frame& frame, int x0, int y0, image& beauty) {
         // pixel_sampler's streams, their film points (draw 0) made together, in SIMD where the
         // CPU has it; the per-pixel AO's draw, where it is used, comes later on its own
         sampler::make_batch(o.seed, std::span(pixels, n), uint32_t(i), samplers, 1);
-        for (size_t k = 0; k < n; ++k) rays[k] = camera_ray(s, samplers[k], xs[k], ys[k], frame.tan_half_fov);
+        for (size_t k = 0; k < n; ++k) rays[k] = sample_ray(frame, samplers[k], xs[k], ys[k], i);
         frame.accel.intersect(std::span(rays).first(n), std::span(active).first(n), hits, true);
         for (size_t k = 0; k < n; ++k) sums[k] += shade_hit(frame, rays[k], hits[k], samplers[k]);
     }
@@ -292,7 +394,7 @@ vec3 shade_pixel(const approx_frame& frame, int x, int y) {
     vec3 sum;
     for (int i = 0; i < o.spp; ++i) {
         sampler pixel = pixel_sampler(o.seed, x, y, s.film.width, uint32_t(i));
-        ray r = camera_ray(s, pixel, x, y, frame.tan_half_fov);  // the ground truth's camera ray
+        ray r = sample_ray(frame, pixel, x, y, i);
         sum += shade(frame, r, pixel);
     }
     return sum / float(o.spp);
@@ -314,6 +416,7 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
     result.seconds_convolution = pre.seconds_convolution;
     result.seconds_ao_bake = pre.seconds_ao_bake;
     result.seconds_glossy_prefilter = pre.seconds_glossy_prefilter;
+    result.seconds_mip_chains = pre.seconds_mip_chains;
 
     auto start = stopwatch_clock::now();  // per frame: the vertex stage and the pixels
     approx_frame frame = begin_frame(s, accel, o, pre);

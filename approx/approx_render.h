@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "approx/env_filter.h"
 #include "approx/sh9.h"
 #include "core/enum_names.h"
 #include "core/image.h"
@@ -81,6 +82,10 @@ struct approx_options {
     shading_style style = shading_style::lecture;
     lambertian_shading shading = lambertian_shading::diffuse;
     evaluation eval = evaluation::pixel;
+    // every environment lookup (background, reflection, refraction, glossy and irradiance maps):
+    // bilinear at the ground truth's camera rays, or, as a GPU supersamples, at the centres of a
+    // k x k grid over the pixel (spp = k^2) filtered over each one's cell from mip-mapped maps
+    lookup_settings lookup;
     toon_ramps toon;
 };
 
@@ -88,7 +93,7 @@ struct approx_result {
     image beauty;
     // precomputations apart from the per-frame shading, seconds
     double seconds_sh_projection = 0, seconds_convolution = 0, seconds_ao_bake = 0,
-           seconds_glossy_prefilter = 0;
+           seconds_glossy_prefilter = 0, seconds_mip_chains = 0;
     double seconds_shading = 0;
 };
 
@@ -109,14 +114,21 @@ struct approx_precomputation {
     envmap irradiance_map;
     std::vector<std::vector<float>> vertex_ao;  // per mesh
     std::map<float, envmap> glossy;             // per alpha
+    // coarser_mip_levels of the environment and of the maps above, for filtered lookups
+    std::vector<envmap> env_mips, irradiance_mips;
+    std::map<float, std::vector<envmap>> glossy_mips;
     double seconds_sh_projection = 0, seconds_convolution = 0, seconds_ao_bake = 0,
-           seconds_glossy_prefilter = 0;
+           seconds_glossy_prefilter = 0, seconds_mip_chains = 0;
 };
 
 /// `shaded`: the materials that will be shaded (by index; empty: every one), so that nothing is
 /// baked or prefiltered for the others.
 approx_precomputation precompute_approx(const scene& s, const bvh& accel, const approx_options& options,
                                         const std::vector<int>& shaded = {});
+
+/// The mip chains of the maps `pre` holds (the environment's, the irradiance map's and the glossy
+/// maps'), where the options filter their lookups; nothing for bilinear. Times them.
+void make_mip_chains(const scene& s, const approx_options& options, approx_precomputation& pre);
 
 /// One frame: the precomputation, and what the vertex stage computed for these options.
 struct approx_frame {
@@ -126,12 +138,15 @@ struct approx_frame {
     const approx_precomputation& pre;
     std::vector<std::vector<shading_vectors>> vertex_vectors;  // --eval vertex, per mesh
     float tan_half_fov;
+    int grid;  // filtered lookups: the side k of the k x k grid of samples; 0: the ground truth's rays
 };
 
+/// Throws iblab::error naming --spp where filtered lookups are asked for with an spp that is no
+/// square.
 approx_frame begin_frame(const scene& s, const bvh& accel, const approx_options& options,
                          const approx_precomputation& pre);
 
-/// A pixel's colour: the mean over options.spp of the ground truth's camera rays.
+/// A pixel's colour: the mean over options.spp of its samples' colours.
 vec3 shade_pixel(const approx_frame& frame, int x, int y);
 
 /// Every pixel of the film into `beauty` (film-sized, 3 channels) on every core: shade_pixel's

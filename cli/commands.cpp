@@ -277,6 +277,17 @@ void add_approx(CLI::App& app) {
         ->capture_default_str();
     add_enum_option(ap, "--eval", o.eval,
                     "Where the vectors and Fresnel are computed (vertex: interpolated, as a vertex shader)");
+    add_enum_option(ap, "--lookup", o.lookup.filter,
+                    "Environment lookups: bilinear, or over the pixel's footprint from mip-mapped maps "
+                    "(trilinear, or anisotropic as a GPU's sampler)");
+    ap->add_option("--max-anisotropy", o.lookup.max_anisotropy, "Most probes of an anisotropic lookup")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    ap->add_option("--lod-bias", o.lookup.lod_bias,
+                   "Added to the mip level of filtered lookups, as a GPU's LOD bias (-0.79 matches the "
+                   "mip chain's blur to the footprint)")
+        ->check(CLI::Range(-8.0f, 8.0f))
+        ->capture_default_str();
     add_enum_option(ap, "--style", o.style, "Each material's trick of the lecture, or the toon shader");
     add_enum_option(ap, "--shading", o.shading,
                     "Lambertian surfaces: AO x irradiance, or plus Fresnel x reflection map");
@@ -300,6 +311,10 @@ void add_approx(CLI::App& app) {
         warn_unused(ap, "--fresnel-power", !toon && o.fresnel != iblab::fresnel_model::schlick,
                     "only --fresnel schlick has a power");
         warn_unused(ap, "--ao-rays", !toon && o.ao == iblab::ao_source::none, "--ao none casts no AO rays");
+        warn_unused(ap, "--max-anisotropy", o.lookup.filter != iblab::lookup_filter::anisotropic,
+                    "only --lookup anisotropic takes several probes");
+        warn_unused(ap, "--lod-bias", o.lookup.filter == iblab::lookup_filter::bilinear,
+                    "--lookup bilinear reads the full-size map alone");
         warn_unused(ap, "--eta", !toon && !etas.empty(), "--etas gives each channel's eta");
         if (eta > 0) o.eta = eta;
         if (!etas.empty()) o.etas = parse_etas(etas);
