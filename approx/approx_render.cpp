@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 #include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -48,12 +49,27 @@ float ambient_occlusion(const scene& s, const bvh& accel, const approx_options& 
     return 1;
 }
 
-vec3 irradiance(const scene& s, const approx_options& o, const approx_precomputation& pre, vec3 n,
-                const direction_differential& dn) {
+// One map and the filter its lookups take; `counts`, where given, tallies them.
+struct env_lookup {
+    const envmap& map;
+    const std::vector<envmap>& coarser;
+    const lookup_settings& settings;
+    lookup_counts* counts = nullptr;
+    vec3 operator()(vec3 dir, const direction_differential& d) const {
+        if (!counts) return sample_filtered(map, coarser, dir, d, settings);
+        int probes = 0;
+        vec3 c = sample_filtered(map, coarser, dir, d, settings, &probes);
+        counts->lookups += 1;
+        counts->probes += uint64_t(probes);
+        return c;
+    }
+};
+
+vec3 irradiance(const scene& s, const approx_options& o, const approx_precomputation& pre,
+                const env_lookup& irradiance_map, vec3 n, const direction_differential& dn) {
     switch (o.irradiance) {
         case irradiance_source::sh9: return sh9_irradiance(pre.light, n, pre.window);
-        case irradiance_source::map:
-            return sample_filtered(pre.irradiance_map, pre.irradiance_mips, n, dn, o.lookup);
+        case irradiance_source::map: return irradiance_map(n, dn);
         case irradiance_source::exact: return convolved_irradiance(s.env, n);
     }
     return vec3(0);
@@ -78,16 +94,6 @@ shading_vectors vectors_at(vec3 wo, vec3 n, vec3 etas, const approx_options& o) 
 struct vector_differentials {
     direction_differential reflected;
     std::array<direction_differential, 3> refracted;
-};
-
-// One map and the filter its lookups take.
-struct env_lookup {
-    const envmap& map;
-    const std::vector<envmap>& coarser;
-    const lookup_settings& settings;
-    vec3 operator()(vec3 dir, const direction_differential& d) const {
-        return sample_filtered(map, coarser, dir, d, settings);
-    }
 };
 
 // The lecture's refraction shader: mix(env(refract), env(reflect), F), channel by channel.
@@ -130,9 +136,9 @@ vec3 toon(const approx_options& o, const approx_precomputation& pre, const surfa
 // and refract of the ray's direction about n (per pixel), or of their interpolation (per vertex).
 vector_differentials differentiate_vectors(const approx_frame& frame, const hit& h, const shading_vectors& v,
                                            vec3 i, vec3 n, vec3 etas, const direction_differential& di,
-                                           const surface_differential& sd) {
+                                           const surface_differential& sd, bool per_vertex) {
     vector_differentials out;
-    if (frame.options.eval == evaluation::vertex) {
+    if (per_vertex) {
         const auto& tri = frame.s.meshes[size_t(h.mesh)].triangles[size_t(h.triangle)];
         const auto& at = frame.vertex_vectors[size_t(h.mesh)];
         const shading_vectors &a = at[tri[0]], &b = at[tri[1]], &c = at[tri[2]];
@@ -152,67 +158,189 @@ vector_differentials differentiate_vectors(const approx_frame& frame, const hit&
     return out;
 }
 
-// The colour of camera ray r, given what it hits.
-vec3 shade_hit(const approx_frame& frame, const ray& r, const std::optional<hit>& h, sampler& rng) {
+// What a sample's shading carries down its rays: the frame, the sample's stream, the tally of
+// its primary material's lookups and rays (or none).
+struct shading {
+    const approx_frame& frame;
+    sampler& rng;
+    lookup_counts* tally;
+};
+
+vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const hit& h, int depth);
+
+// The radiance arriving at a surface point from `dir`: the map's lookup `miss`, or, with
+// secondary rays traced through the scene from the camera's hits, the scene along the ray (its hit
+// shaded by the approximations, with map lookups alone: one bounce) and `miss` where it escapes.
+vec3 incoming(const shading& c, const env_lookup& miss, vec3 p, vec3 ng, vec3 dir, const ray_differential& rd,
+              int depth) {
+    if (c.frame.options.secondary != secondary_rays::scene || depth > 0) return miss(dir, rd.d);
+    ray r = spawn_ray(p, ng, dir);
+    if (c.tally) c.tally->rays += 1;
+    std::optional<hit> h = c.frame.accel.intersect(r);
+    if (!h) return miss(dir, rd.d);
+    return shade_hit(c, r, rd, *h, depth + 1);
+}
+
+// What reaches a glass surface's camera side along its refracted vector t
+// (the entry's eta): t followed through the glass (the object alone, or the scene), refracting out
+// with the transmitted share of the options' Fresnel or totally internally reflected, up to
+// max_glass_segments; out of the glass, `incoming` along the exit direction.
+vec3 through_glass(const shading& c, const env_lookup& env, const hit& entry, const surface& sf, vec3 t,
+                   float eta, ray_differential rd) {
+    const approx_frame& frame = c.frame;
+    const approx_options& o = frame.options;
+    const bool filtered = o.lookup.filter != lookup_filter::bilinear;
+    const bool own = o.secondary == secondary_rays::object;
+    const bvh& accel = own ? *frame.pre.own_object.at(entry.mesh) : frame.accel;
+    vec3 p = sf.p, ng = sf.ng;
+    float weight = 1;
+    for (int segment = 0; segment < o.max_glass_segments; ++segment) {
+        ray r = spawn_ray(p, ng, t);
+        if (c.tally) c.tally->rays += 1;
+        std::optional<hit> h = accel.intersect(r);
+        if (!h) return weight * env(t, rd.d);  // an open mesh: out into the map
+        if (own) h->mesh = entry.mesh;         // the object's scene has it alone
+        const material& m = frame.s.materials[size_t(frame.s.meshes[size_t(h->mesh)].material)];
+        if (m.type != material_type::dielectric) return weight * shade_hit(c, r, rd, *h, 1);
+        surface at = make_surface(frame.s, *h, -t);
+        bool leaving = dot(t, at.ns) > 0;
+        vec3 n = leaving ? -at.ns : at.ns;  // facing against t
+        float eta_here = leaving ? 1 / eta : eta;
+        surface_differential sd{};
+        direction_differential dn;
+        if (filtered) {
+            sd = hit_differential(frame.s, *h, r, rd);
+            float side = dot(n, sd.ns) < 0 ? -1.0f : 1.0f;
+            dn = {sd.dndx * side, sd.dndy * side};
+        }
+        vec3 out = glsl_refract(t, n, eta_here);
+        if (is_black(out)) {  // total internal reflection: on inside
+            if (c.tally) c.tally->internal_reflections += 1;
+            vec3 reflected = t - n * (2 * dot(n, t));
+            rd = {sd.dpdx, sd.dpdy,
+                  filtered ? reflect_differential(t, n, rd.d, dn) : direction_differential{}};
+            t = reflected, p = at.p, ng = at.ng;
+            continue;
+        }
+        float cos_i = -dot(n, t);
+        float f = o.fresnel == fresnel_model::schlick ? fresnel_schlick(cos_i, eta_here, o.fresnel_power)
+                                                      : fresnel_dielectric(cos_i, eta_here);
+        weight *= 1 - f;
+        ray_differential exit{
+            sd.dpdx, sd.dpdy,
+            filtered ? refract_differential(t, n, eta_here, rd.d, dn) : direction_differential{}};
+        if (!leaving) {  // into glass again (a second object, or a concave one): on inside
+            t = out, p = at.p, ng = at.ng, rd = exit;
+            continue;
+        }
+        if (own) return weight * env(out, exit.d);
+        return weight * incoming(c, env, at.p, at.ng, out, exit, 0);
+    }
+    return weight * env(t, rd.d);  // too many segments: the map along the last one
+}
+
+// The colour of ray r (its differentials rd) at its hit h: the material's trick; depth 0 for the
+// camera's hits, 1 for a traced bounce's (shaded with map lookups alone, vectors per pixel).
+vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const hit& h, int depth) {
+    const approx_frame& frame = c.frame;
     const scene& s = frame.s;
-    const bvh& accel = frame.accel;
     const approx_options& o = frame.options;
     const approx_precomputation& pre = frame.pre;
     const bool filtered = o.lookup.filter != lookup_filter::bilinear;
-    const env_lookup env{s.env, pre.env_mips, o.lookup};
-    direction_differential di;  // of the camera ray's direction, where lookups are filtered
-    if (filtered)
-        di =
-            camera_ray_differential(s.camera, s.film, r.direction, frame.tan_half_fov, 1 / float(frame.grid));
-    if (!h) return env(r.direction, di);
+    const env_lookup env{s.env, pre.env_mips, o.lookup, c.tally};
     vec3 wo = -r.direction;
-    surface sf = make_surface(s, *h, wo);
+    surface sf = make_surface(s, h, wo);
     if (o.style == shading_style::toon) {
         if (dot(wo, sf.ns) < 0) sf.ns = -sf.ns;
         return toon(o, pre, sf, wo);
     }
-    const material& m = s.materials[size_t(s.meshes[size_t(h->mesh)].material)];
+    const material& m = s.materials[size_t(s.meshes[size_t(h.mesh)].material)];
     surface_differential sd{};
-    if (filtered) sd = hit_differential(s, *h, r, di);
+    if (filtered) sd = hit_differential(s, h, r, rd);
+    vec3 n_out = dot(wo, sf.ns) >= 0 ? sf.ns : -sf.ns;  // the lecture's shaders see the outside only
+    vec3 ng_out = dot(wo, sf.ng) >= 0 ? sf.ng : -sf.ng;
+    const vec3 etas = material_etas(m, o);
     // the lecture's vectors, and how they change across the film
     auto vectors = [&]() -> std::pair<shading_vectors, vector_differentials> {
-        vec3 n = dot(wo, sf.ns) >= 0 ? sf.ns : -sf.ns;  // the lecture's shaders see the outside only
-        vec3 etas = material_etas(m, o);
-        shading_vectors v =
-            o.eval == evaluation::vertex ? interpolated_vectors(s, frame, *h) : vectors_at(wo, n, etas, o);
+        bool per_vertex = o.eval == evaluation::vertex && depth == 0;  // seen from the camera
+        shading_vectors v = per_vertex ? interpolated_vectors(s, frame, h) : vectors_at(wo, n_out, etas, o);
         if (!filtered) return {v, {}};
-        return {v, differentiate_vectors(frame, *h, v, r.direction, n, etas, di, sd)};
+        return {v, differentiate_vectors(frame, h, v, r.direction, n_out, etas, rd.d, sd, per_vertex)};
     };
+    // a secondary ray from the hit, with its differentials
+    auto from_here = [&](const direction_differential& d) { return ray_differential{sd.dpdx, sd.dpdy, d}; };
     switch (m.type) {
         case material_type::lambertian: {
-            float ao = ambient_occlusion(s, accel, o, pre, *h, sf, rng);
+            float ao = ambient_occlusion(s, frame.accel, o, pre, h, sf, c.rng);
             vec3 visibility(ao);
             if (o.ao_multibounce)
-                for (int c = 0; c < 3; ++c) visibility[c] = gtao_multibounce(ao, sf.base_color[c]);
+                for (int ch = 0; ch < 3; ++ch) visibility[ch] = gtao_multibounce(ao, sf.base_color[ch]);
             float side = dot(sf.ns, sd.ns) < 0 ? -1.0f : 1.0f;
             direction_differential dn{sd.dndx * side, sd.dndy * side};
-            vec3 diffuse = sf.base_color * inv_pi * visibility * irradiance(s, o, pre, sf.ns, dn);
+            const env_lookup map{pre.irradiance_map, pre.irradiance_mips, o.lookup, c.tally};
+            vec3 diffuse = sf.base_color * inv_pi * visibility * irradiance(s, o, pre, map, sf.ns, dn);
             if (o.shading == lambertian_shading::diffuse) return diffuse;
-            // ao+reflect: the lecture's sum, the reflection map weighted by the Fresnel ratio
+            // ao+reflect: the lecture's sum, the reflection weighted by the Fresnel ratio
             auto [v, dv] = vectors();
-            return diffuse + v.fresnel * env(v.reflected, dv.reflected);
+            return diffuse +
+                   v.fresnel * incoming(c, env, sf.p, ng_out, v.reflected, from_here(dv.reflected), depth);
         }
         case material_type::mirror: {
             auto [v, dv] = vectors();
-            return sf.base_color * env(v.reflected, dv.reflected);
+            return sf.base_color *
+                   incoming(c, env, sf.p, ng_out, v.reflected, from_here(dv.reflected), depth);
         }
         case material_type::glossy: {
             auto [v, dv] = vectors();
             const env_lookup glossy{pre.glossy.at(m.alpha),
-                                    filtered ? pre.glossy_mips.at(m.alpha) : pre.env_mips, o.lookup};
-            return sf.base_color * glossy(v.reflected, dv.reflected);
+                                    filtered ? pre.glossy_mips.at(m.alpha) : pre.env_mips, o.lookup, c.tally};
+            return sf.base_color *
+                   incoming(c, glossy, sf.p, ng_out, v.reflected, from_here(dv.reflected), depth);
         }
         case material_type::dielectric: {
             auto [v, dv] = vectors();
-            return refraction_mapping(env, v, dv) * sf.base_color;
+            if (o.secondary == secondary_rays::environment || depth > 0)
+                return refraction_mapping(env, v, dv) * sf.base_color;
+            // the reflection one bounce (object: the map), the refraction through the glass
+            vec3 reflected = o.secondary == secondary_rays::scene
+                                 ? incoming(c, env, sf.p, ng_out, v.reflected, from_here(dv.reflected), depth)
+                                 : env(v.reflected, dv.reflected);
+            vec3 result, chain;
+            float chain_eta = 0;  // the eta `chain` was followed with (0: none yet)
+            for (int ch = 0; ch < 3; ++ch) {
+                vec3 t = v.refracted[size_t(ch)];
+                float through = 0;
+                if (!is_black(t)) {
+                    if (etas[ch] != chain_eta) {  // one chain for the channels that share an eta
+                        chain = through_glass(c, env, h, sf, normalize(t), etas[ch],
+                                              from_here(dv.refracted[size_t(ch)]));
+                        chain_eta = etas[ch];
+                    }
+                    through = chain[ch];
+                }
+                result[ch] = through * (1 - v.fresnel[ch]) + reflected[ch] * v.fresnel[ch];
+            }
+            return result * sf.base_color;
         }
     }
     return vec3(0);
+}
+
+// The colour of camera ray r, given what it hits; `counts` (per material, the background last),
+// where given, tallies the lookups and rays.
+vec3 shade_sample(const approx_frame& frame, const ray& r, const std::optional<hit>& h, sampler& rng,
+                  std::vector<lookup_counts>* counts = nullptr) {
+    const scene& s = frame.s;
+    const int material_index = h ? s.meshes[size_t(h->mesh)].material : int(s.materials.size());
+    lookup_counts* tally = counts ? &(*counts)[size_t(material_index)] : nullptr;
+    if (tally) tally->samples += 1;
+    ray_differential rd{};  // of the camera ray, where lookups are filtered
+    if (frame.options.lookup.filter != lookup_filter::bilinear)
+        rd.d =
+            camera_ray_differential(s.camera, s.film, r.direction, frame.tan_half_fov, 1 / float(frame.grid));
+    shading c{frame, rng, tally};
+    if (!h) return env_lookup{s.env, frame.pre.env_mips, frame.options.lookup, tally}(r.direction, rd.d);
+    return shade_hit(c, r, rd, *h, 0);
 }
 
 }  // namespace
@@ -294,8 +422,23 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
             pre.glossy.emplace(m.alpha, prefilter_glossy(s.env, m.alpha));
     }
     pre.seconds_glossy_prefilter = seconds_since(start);
-    if (lecture) make_mip_chains(s, o, pre);
+    if (lecture) {
+        make_mip_chains(s, o, pre);
+        make_glass_object_bvhs(s, o, pre);
+    }
     return pre;
+}
+
+void make_glass_object_bvhs(const scene& s, const approx_options& o, approx_precomputation& pre) {
+    if (o.secondary != secondary_rays::object) return;
+    for (int i = 0; i < int(s.meshes.size()); ++i) {
+        if (s.materials[size_t(s.meshes[size_t(i)].material)].type != material_type::dielectric) continue;
+        scene alone;  // the mesh and its material; Embree keeps its own copy of the geometry
+        alone.meshes = {s.meshes[size_t(i)]};
+        alone.meshes[0].material = 0;
+        alone.materials = {s.materials[size_t(s.meshes[size_t(i)].material)]};
+        pre.own_object[i] = std::make_shared<const bvh>(alone);
+    }
 }
 
 void make_mip_chains(const scene& s, const approx_options& o, approx_precomputation& pre) {
@@ -336,7 +479,7 @@ approx_frame begin_frame(const scene& s, const bvh& accel, const approx_options&
 namespace {
 
 vec3 shade(const approx_frame& frame, const ray& r, sampler& rng) {
-    return shade_hit(frame, r, frame.accel.intersect(r), rng);
+    return shade_sample(frame, r, frame.accel.intersect(r), rng);
 }
 
 // Sample i's camera ray: the ground truth's, through the film point of draw 0 of the pixel's
@@ -378,7 +521,7 @@ void shade_block(const approx_frame& frame, int x0, int y0, image& beauty) {
         sampler::make_batch(o.seed, std::span(pixels, n), uint32_t(i), samplers, 1);
         for (size_t k = 0; k < n; ++k) rays[k] = sample_ray(frame, samplers[k], xs[k], ys[k], i);
         frame.accel.intersect(std::span(rays).first(n), std::span(active).first(n), hits, true);
-        for (size_t k = 0; k < n; ++k) sums[k] += shade_hit(frame, rays[k], hits[k], samplers[k]);
+        for (size_t k = 0; k < n; ++k) sums[k] += shade_sample(frame, rays[k], hits[k], samplers[k]);
     }
     for (size_t k = 0; k < n; ++k) {
         vec3 c = sums[k] / float(o.spp);
@@ -407,6 +550,33 @@ void render_frame(const approx_frame& frame, image& beauty) {
         for (int b = r.begin(); b != r.end(); ++b)
             shade_block(frame, (b % blocks_x) * side, (b / blocks_x) * side, beauty);
     });
+}
+
+std::vector<lookup_counts> count_lookups(const approx_frame& frame) {
+    const scene& s = frame.s;
+    tbb::combinable<std::vector<lookup_counts>> per_thread(
+        [&] { return std::vector<lookup_counts>(s.materials.size() + 1); });
+    tbb::parallel_for(tbb::blocked_range<int>(0, s.film.height), [&](const tbb::blocked_range<int>& rows) {
+        std::vector<lookup_counts>& counts = per_thread.local();
+        for (int y = rows.begin(); y != rows.end(); ++y)
+            for (int x = 0; x < s.film.width; ++x)
+                for (int i = 0; i < frame.options.spp; ++i) {
+                    sampler pixel = pixel_sampler(frame.options.seed, x, y, s.film.width, uint32_t(i));
+                    ray r = sample_ray(frame, pixel, x, y, i);
+                    shade_sample(frame, r, frame.accel.intersect(r), pixel, &counts);
+                }
+    });
+    std::vector<lookup_counts> total(s.materials.size() + 1);
+    per_thread.combine_each([&](const std::vector<lookup_counts>& counts) {
+        for (size_t m = 0; m < total.size(); ++m) {
+            total[m].samples += counts[m].samples;
+            total[m].lookups += counts[m].lookups;
+            total[m].probes += counts[m].probes;
+            total[m].rays += counts[m].rays;
+            total[m].internal_reflections += counts[m].internal_reflections;
+        }
+    });
+    return total;
 }
 
 approx_result render_approx(const scene& s, const bvh& accel, const approx_options& o) {

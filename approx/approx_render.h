@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,19 @@ inline constexpr std::array evaluation_names = {"pixel", "vertex"};
 template <>
 inline constexpr auto& enum_names<evaluation> = evaluation_names;
 
+/// What the reflected and refracted vectors of mirror, glossy and glass surfaces (and of
+/// "ao+reflect") read. environment: the lecture's lookups of the map at infinity. object: the
+/// refracted ray traced through the glass object's own back faces (Wyman 2005: what a back-face
+/// depth pass gives), refracting out or totally internally reflected up to max_glass_segments,
+/// then the map; reflections from the map. scene: hybrid ray tracing, one bounce: the reflected
+/// and refracted rays traced against the scene, a surface hit shaded by its own approximations
+/// with map lookups alone, an escape by the map (glossy surfaces' by their prefiltered map); glass
+/// followed through the scene's glass as for object.
+enum class secondary_rays { environment, object, scene };
+inline constexpr std::array secondary_rays_names = {"environment", "object", "scene"};
+template <>
+inline constexpr auto& enum_names<secondary_rays> = secondary_rays_names;
+
 /// The toon shader's three 1D ramps over [0, 1]: of n.v (the edge), of n.L (diffuse) and of
 /// (n.h)^shininess (specular); the colour is edge * (base colour * diffuse + specular).
 struct toon_ramps {
@@ -86,6 +100,8 @@ struct approx_options {
     // bilinear at the ground truth's camera rays, or, as a GPU supersamples, at the centres of a
     // k x k grid over the pixel (spp = k^2) filtered over each one's cell from mip-mapped maps
     lookup_settings lookup;
+    secondary_rays secondary = secondary_rays::environment;
+    int max_glass_segments = 8;  // inside glass (object, scene): then the map along the last direction
     toon_ramps toon;
 };
 
@@ -117,6 +133,8 @@ struct approx_precomputation {
     // coarser_mip_levels of the environment and of the maps above, for filtered lookups
     std::vector<envmap> env_mips, irradiance_mips;
     std::map<float, std::vector<envmap>> glossy_mips;
+    // secondary = object: each glass mesh alone, by mesh index (its hits are mesh 0)
+    std::map<int, std::shared_ptr<const bvh>> own_object;
     double seconds_sh_projection = 0, seconds_convolution = 0, seconds_ao_bake = 0,
            seconds_glossy_prefilter = 0, seconds_mip_chains = 0;
 };
@@ -129,6 +147,9 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
 /// The mip chains of the maps `pre` holds (the environment's, the irradiance map's and the glossy
 /// maps'), where the options filter their lookups; nothing for bilinear. Times them.
 void make_mip_chains(const scene& s, const approx_options& options, approx_precomputation& pre);
+
+/// With secondary = object, a BVH of each glass mesh alone (pre.own_object).
+void make_glass_object_bvhs(const scene& s, const approx_options& options, approx_precomputation& pre);
 
 /// One frame: the precomputation, and what the vertex stage computed for these options.
 struct approx_frame {
@@ -152,6 +173,16 @@ vec3 shade_pixel(const approx_frame& frame, int x, int y);
 /// Every pixel of the film into `beauty` (film-sized, 3 channels) on every core: shade_pixel's
 /// colours, with each sample's camera rays traced in coherent packets of 4 x 4 pixels.
 void render_frame(const approx_frame& frame, image& beauty);
+
+/// A frame's environment lookups and traced rays, per material (indexed as the scene's; the
+/// background last): how many samples, lookups, trilinear probes (a bilinear lookup counts one),
+/// rays and total internal reflections.
+struct lookup_counts {
+    uint64_t samples = 0, lookups = 0, probes = 0;
+    uint64_t rays = 0;                  // traced (secondary rays other than environment)
+    uint64_t internal_reflections = 0;  // total internal reflections followed inside glass
+};
+std::vector<lookup_counts> count_lookups(const approx_frame& frame);
 
 /// precompute_approx, begin_frame, then render_frame.
 approx_result render_approx(const scene& s, const bvh& accel, const approx_options& options);

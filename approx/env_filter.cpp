@@ -159,7 +159,8 @@ vec2 texel_footprint(const envmap& env, vec3 world_dir, vec3 world_change) {
 }
 
 vec3 sample_filtered(const envmap& env, const std::vector<envmap>& coarser, vec3 world_dir,
-                     const direction_differential& d, const lookup_settings& lookup) {
+                     const direction_differential& d, const lookup_settings& lookup, int* probes_taken) {
+    if (probes_taken) *probes_taken = 1;
     if (lookup.filter == lookup_filter::bilinear) return sample_bilinear(env, world_dir);
     vec2 fx = texel_footprint(env, world_dir, d.dx), fy = texel_footprint(env, world_dir, d.dy);
     float lx = std::hypot(fx.x, fx.y), ly = std::hypot(fy.x, fy.y);
@@ -171,6 +172,7 @@ vec3 sample_filtered(const envmap& env, const std::vector<envmap>& coarser, vec3
         // (a footprint square but for float rounding takes one probe)
         probes = minor > 0 ? std::clamp(int(std::ceil(major / minor * (1 - 1e-5f))), 1, lookup.max_anisotropy)
                            : lookup.max_anisotropy;
+    if (probes_taken) *probes_taken = probes;
     const int levels = int(coarser.size()) + 1;
     float lod = major > 0
                     ? std::clamp(std::log2(major / float(probes)) + lookup.lod_bias, 0.0f, float(levels - 1))

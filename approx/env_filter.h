@@ -54,8 +54,9 @@ std::vector<envmap> coarser_mip_levels(const envmap& env);
 vec2 texel_footprint(const envmap& env, vec3 world_dir, vec3 world_change);
 
 /// Radiance from a world direction filtered over the footprint its differentials span. `coarser`
-/// is coarser_mip_levels(env) (unread for bilinear).
+/// is coarser_mip_levels(env) (unread for bilinear). `probes`, where given, gets the number of
+/// trilinear probes taken (bilinear: 1).
 vec3 sample_filtered(const envmap& env, const std::vector<envmap>& coarser, vec3 world_dir,
-                     const direction_differential& d, const lookup_settings& lookup);
+                     const direction_differential& d, const lookup_settings& lookup, int* probes = nullptr);
 
 }  // namespace iblab

@@ -25,20 +25,19 @@ direction_differential camera_ray_differential(const camera& c, const film& f, v
     return {normalized_change(q, c.right * per_pixel), normalized_change(q, c.up * -per_pixel)};
 }
 
-surface_differential hit_differential(const scene& s, const hit& h, const ray& r,
-                                      const direction_differential& d) {
+surface_differential hit_differential(const scene& s, const hit& h, const ray& r, const ray_differential& d) {
     const mesh& m = s.meshes[size_t(h.mesh)];
     const auto& tri = m.triangles[size_t(h.triangle)];
     vec3 p0 = m.positions[tri[0]], e1 = m.positions[tri[1]] - p0, e2 = m.positions[tri[2]] - p0;
     vec3 ng = cross(e1, e2);
     vec3 p = p0 + e1 * h.u + e2 * h.v;
     float t = dot(p - r.origin, r.direction), dn = dot(r.direction, ng);
-    // the neighbouring ray origin + (t + dt) (D + dD) stays on the triangle's plane (a pinhole:
-    // the origin does not move)
-    auto point_change = [&](vec3 dD) {
+    // the neighbouring ray (origin + dO) + (t + dt) (D + dD) stays on the triangle's plane
+    auto point_change = [&](vec3 dO, vec3 dD) {
         if (dn == 0) return vec3(0);
-        float dt = -t * dot(dD, ng) / dn;
-        return dD * t + r.direction * dt;
+        vec3 moved = dO + dD * t;
+        float dt = -dot(moved, ng) / dn;
+        return moved + r.direction * dt;
     };
     // dP = du e1 + dv e2, solved in the plane by least squares
     float a = dot(e1, e1), b = dot(e1, e2), c = dot(e2, e2), det = a * c - b * b;
@@ -49,8 +48,8 @@ surface_differential hit_differential(const scene& s, const hit& h, const ray& r
     };
     surface_differential out;
     out.ns = normalize(ng);
-    out.dpdx = point_change(d.dx);
-    out.dpdy = point_change(d.dy);
+    out.dpdx = point_change(d.dox, d.d.dx);
+    out.dpdy = point_change(d.doy, d.d.dy);
     out.dbdx = barycentric_change(out.dpdx);
     out.dbdy = barycentric_change(out.dpdy);
     if (!m.normals.empty()) {

@@ -16,6 +16,13 @@ namespace iblab {
 direction_differential camera_ray_differential(const camera& c, const film& f, vec3 direction, float tan_half,
                                                float step);
 
+/// How a ray changes as the film steps in x and in y: its origin (fixed for the pinhole camera;
+/// a secondary ray starts where the primary one hit) and its direction.
+struct ray_differential {
+    vec3 dox, doy;
+    direction_differential d;
+};
+
 /// Where the neighbouring rays meet the plane of the hit triangle: the derivatives of the hit
 /// point, of the barycentrics (u, v of vertices 1 and 2) and of the unit interpolated shading
 /// normal (zero on a mesh without normals), as the film steps in x and in y.
@@ -25,8 +32,7 @@ struct surface_differential {
     vec2 dbdx, dbdy;  // (du, dv)
     vec3 dndx, dndy;
 };
-surface_differential hit_differential(const scene& s, const hit& h, const ray& r,
-                                      const direction_differential& d);
+surface_differential hit_differential(const scene& s, const hit& h, const ray& r, const ray_differential& d);
 
 /// The derivatives of GLSL's reflect(i, n) = i - 2 (n.i) n from those of i and n.
 direction_differential reflect_differential(vec3 i, vec3 n, const direction_differential& di,

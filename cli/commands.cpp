@@ -281,12 +281,20 @@ void add_approx(CLI::App& app) {
                     "Environment lookups: bilinear, or over the pixel's footprint from mip-mapped maps "
                     "(trilinear, or anisotropic as a GPU's sampler)");
     ap->add_option("--max-anisotropy", o.lookup.max_anisotropy, "Most probes of an anisotropic lookup")
-        ->check(CLI::Range(1, 64))
+        ->check(positive)
         ->capture_default_str();
     ap->add_option("--lod-bias", o.lookup.lod_bias,
                    "Added to the mip level of filtered lookups, as a GPU's LOD bias (-0.79 matches the "
                    "mip chain's blur to the footprint)")
-        ->check(CLI::Range(-8.0f, 8.0f))
+        ->check(above(-16, false))
+        ->capture_default_str();
+    add_enum_option(
+        ap, "--secondary", o.secondary,
+        "What reflected and refracted vectors read: the map at infinity, the glass object's own back "
+        "faces then the map, or the scene traced one bounce (hybrid ray tracing)");
+    ap->add_option("--max-glass-segments", o.max_glass_segments,
+                   "Segments followed inside glass (--secondary object or scene), then the map")
+        ->check(positive)
         ->capture_default_str();
     add_enum_option(ap, "--style", o.style, "Each material's trick of the lecture, or the toon shader");
     add_enum_option(ap, "--shading", o.shading,
@@ -315,6 +323,8 @@ void add_approx(CLI::App& app) {
                     "only --lookup anisotropic takes several probes");
         warn_unused(ap, "--lod-bias", o.lookup.filter == iblab::lookup_filter::bilinear,
                     "--lookup bilinear reads the full-size map alone");
+        warn_unused(ap, "--max-glass-segments", o.secondary == iblab::secondary_rays::environment,
+                    "--secondary environment follows no ray into the glass");
         warn_unused(ap, "--eta", !toon && !etas.empty(), "--etas gives each channel's eta");
         if (eta > 0) o.eta = eta;
         if (!etas.empty()) o.etas = parse_etas(etas);

@@ -44,6 +44,7 @@ json cost_json(const gpu_cost& c) {
             {"sh_terms", c.sh_terms},
             {"interpolated_attributes", c.interpolated_attributes},
             {"ao_rays", c.ao_rays},
+            {"traced_rays", c.traced_rays},
             {"alu", c.alu},
             {"total", c.total}};
 }
@@ -65,7 +66,11 @@ json settings_json(const variant_spec& v) {
               {"fresnel_power", o.fresnel_power},
               {"eval", o.eval == evaluation::vertex ? "vertex" : "pixel"},
               {"etas", v.settings.one_eta ? "one" : "three"},
-              {"spp", o.spp}};
+              {"spp", o.spp},
+              {"lookup", to_string(o.lookup.filter)},
+              {"secondary", to_string(o.secondary)}};
+    if (o.lookup.filter == lookup_filter::anisotropic) j["max_anisotropy"] = o.lookup.max_anisotropy;
+    if (o.lookup.filter != lookup_filter::bilinear) j["lod_bias"] = o.lookup.lod_bias;
     if (o.irradiance == irradiance_source::map) j["map_size"] = {v.settings.map_width, v.settings.map_height};
     j["glossy_size"] = {v.settings.glossy_width, v.settings.glossy_height};
     return j;
@@ -245,18 +250,19 @@ json to_json(const study_result& r) {
     for (const scene_study& s : r.scenes) scenes.push_back(scene_json(s));
     json sweeps = json::array();
     for (size_t i = 0; i < r.sweeps.size(); ++i) sweeps.push_back(sweep_json(r.sweeps, i));
-    return {
-        {"schema_version", 1},
-        {"iblab_version", IBLAB_VERSION},
-        {"renderer_build", renderer_build_identity()},
-        {"cpu", r.cpu},
-        {"budget", {{"metric", to_string(r.budget.metric)}, {"value", r.budget.value}}},
-        {"gpu_cost_model",
-         "work per shaded sample: total = env_lookups + sh_terms / 4 + interpolated_attributes / 8 + alu / "
-         "16 "
-         "+ 20 ao_rays (in filtered environment lookups), averaged over the film by the material coverage"},
-        {"scenes", scenes},
-        {"sweeps", sweeps}};
+    return {{"schema_version", 1},
+            {"iblab_version", IBLAB_VERSION},
+            {"renderer_build", renderer_build_identity()},
+            {"cpu", r.cpu},
+            {"budget", {{"metric", to_string(r.budget.metric)}, {"value", r.budget.value}}},
+            {"gpu_cost_model",
+             "work per shaded sample: total = env_lookups + sh_terms / 4 + interpolated_attributes / 8 + alu "
+             "/ 16 "
+             "+ 20 (ao_rays + traced_rays), in bilinear fetches (a filtered lookup is two per probe), "
+             "averaged over "
+             "the film by the material coverage"},
+            {"scenes", scenes},
+            {"sweeps", sweeps}};
 }
 
 }  // namespace iblab

@@ -128,7 +128,8 @@ variant_settings recommended_combination(const std::vector<variant_result>& vari
                                  [](const variant_result& v) { return v.spec.group == "baseline"; });
     IBLAB_CHECK(baseline != variants.end());
     variant_settings combined = baseline->spec.settings;
-    for (const char* group : {"irradiance", "ao", "fresnel", "eval", "eta", "glossy"}) {
+    for (const char* group :
+         {"irradiance", "ao", "fresnel", "eval", "eta", "glossy", "lookup", "secondary"}) {
         std::vector<variant_result> candidates{*baseline};
         for (const variant_result& v : variants)
             if (v.spec.group == group) candidates.push_back(v);
@@ -198,6 +199,14 @@ recommendation recommend(const std::vector<variant_result>& variants,
             what = "per-pixel vectors against per-vertex ones move {} by {:.2g} here: per vertex is enough";
         if (v.spec.group == "eta")
             what = "dispersion (three etas) moves {} by {:.2g} here: one eta is enough";
+        if (v.spec.group == "secondary" && o.secondary == secondary_rays::scene)
+            what =
+                "reflections and refractions traced through the scene move {} by {:.2g} here: the "
+                "environment "
+                "at infinity is enough";
+        if (v.spec.group == "lookup" && o.lookup.filter == lookup_filter::anisotropic &&
+            o.lookup.lod_bias == 0)
+            what = "anisotropic lookups move {} by {:.2g} here: bilinear lookups are enough";
         if (v.spec.group == "irradiance" && o.irradiance == irradiance_source::sh9)
             what = "the SH window " + to_string(o.window) + " moves {} by {:.2g} here: no window is needed";
         double moved = std::abs(budget_value(v.overall, budget.metric) - base);

@@ -23,7 +23,8 @@ METRICS = {  # budget metric: (the overall error field, what the page calls it, 
     "ssim": ("ssim", "SSIM", False),
 }
 GROUP_COLOURS = {"baseline": "#555555", "irradiance": "#1f77b4", "ao": "#2ca02c", "fresnel": "#d62728",
-                 "eval": "#9467bd", "eta": "#8c564b", "glossy": "#e377c2", "toon": "#ff7f0e"}
+                 "eval": "#9467bd", "eta": "#8c564b", "glossy": "#e377c2", "lookup": "#bcbd22", "secondary": "#7f3c8d",
+                 "toon": "#ff7f0e"}
 OTHER_COLOUR = "#17becf"
 
 

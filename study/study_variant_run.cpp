@@ -4,17 +4,22 @@
 // The GPU cost model (work per shaded sample, independent of this CPU). Counted per material from
 // the variant's settings, then averaged over the film with the coverage of the reference's
 // material_id layer (background and mixed edge pixels: one environment lookup):
-//   environment lookups: a filtered texture fetch (background 1; Lambertian with an irradiance map
+//   environment lookups: a bilinear texture fetch (background 1; Lambertian with an irradiance map
 //     1, with exact E every texel of the map; mirror and glossy 1; glass 1 reflected + 3 refracted,
-//     1 + 1 with one eta);
+//     1 + 1 with one eta); a filtered lookup is two fetches (two mip levels) per probe, at the
+//     mean number of probes the frame's lookups of that material took (count_lookups);
 //   SH terms: 9 for the 9-term irradiance;
 //   interpolated attributes: scalars interpolated across the triangle (the normal 3, plus the
 //     position 3 where the view vector is needed per pixel; per-vertex AO 1; per-vertex vectors:
 //     the reflected vector 3, for glass also one refracted vector 3 and one Fresnel ratio 1 per eta);
 //   AO rays: rays traced per sample (per-pixel AO);
+//   traced rays: secondary rays traced per sample (reflections and refractions traced through the
+//     glass object or the scene), the mean the frame's samples of that material traced
+//     (count_lookups); the lookups they lead to count as environment lookups, measured likewise;
 //   ALU: reflect 6, refract 12 and Schlick 6 or exact Fresnel 24 per eta, GTAO's cubic 12.
-//   total = env_lookups + sh_terms / 4 + interpolated_attributes / 8 + alu / 16 + 20 ao_rays,
-// i.e. in filtered lookups: an SH term is a 3-channel multiply-add with its basis polynomial (about a
+//   total = env_lookups + sh_terms / 4 + interpolated_attributes / 8 + alu / 16
+//           + 20 (ao_rays + traced_rays),
+// i.e. in bilinear fetches: an SH term is a 3-channel multiply-add with its basis polynomial (about a
 // quarter of a lookup), an interpolated scalar an eighth, an ALU op a sixteenth, a ray a short BVH
 // walk of about twenty fetches.
 #include <fmt/core.h>
@@ -64,10 +69,12 @@ gpu_cost sample_cost(const scene& s, material_type type, const approx_options& o
 }
 
 void add_total(gpu_cost& c) {
-    c.total = c.env_lookups + c.sh_terms / 4 + c.interpolated_attributes / 8 + c.alu / 16 + 20 * c.ao_rays;
+    c.total = c.env_lookups + c.sh_terms / 4 + c.interpolated_attributes / 8 + c.alu / 16 +
+              20 * (c.ao_rays + c.traced_rays);
 }
 
-// What the precomputation holds, in bytes (float32 RGB maps, a float per vertex of AO).
+// What the precomputation holds, in bytes (float32 RGB maps, a float per vertex of AO; with
+// filtered lookups the maps' mip chains too, the environment's included).
 size_t precompute_bytes(const scene& s, const approx_precomputation& pre, const variant_settings& v,
                         bool lambertian) {
     size_t bytes = 0;
@@ -77,6 +84,13 @@ size_t precompute_bytes(const scene& s, const approx_precomputation& pre, const 
         bytes += size_t(v.map_width) * size_t(v.map_height) * 3 * sizeof(float);
     for (const std::vector<float>& ao : pre.vertex_ao) bytes += ao.size() * sizeof(float);
     for (const auto& [alpha, map] : pre.glossy) bytes += map.texels.size() * 3 * sizeof(float);
+    auto chain_bytes = [](const std::vector<envmap>& levels) {
+        size_t n = 0;
+        for (const envmap& l : levels) n += l.texels.size() * 3 * sizeof(float);
+        return n;
+    };
+    bytes += chain_bytes(pre.env_mips) + chain_bytes(pre.irradiance_mips);
+    for (const auto& [alpha, levels] : pre.glossy_mips) bytes += chain_bytes(levels);
     (void)s;
     return bytes;
 }
@@ -137,6 +151,11 @@ approx_precomputation precompute(const scene& s, const bvh& accel, const approx_
         pre.glossy = store.glossy[key].first;
         seconds += store.glossy[key].second;
     }
+    if (lecture) {
+        make_mip_chains(s, o, pre);
+        seconds += pre.seconds_mip_chains;
+        make_glass_object_bvhs(s, o, pre);
+    }
     return pre;
 }
 
@@ -189,10 +208,25 @@ variant_result run_variant(const scene& s, const bvh& accel, const variant_spec&
     r.frame_seconds_repeats = int(times.size());
 
     // the GPU's work: per material, then the film's mean
+    // measured where the settings alone cannot say: filtered lookups' probes, traced rays and
+    // the lookups their hits make
+    const bool traced = o.secondary != secondary_rays::environment;
+    const bool filtered = o.lookup.filter != lookup_filter::bilinear;
+    std::vector<lookup_counts> counts;
+    if (filtered || traced) counts = count_lookups(begin_frame(s, accel, o, pre));
+    auto measured = [&](gpu_cost& c, size_t material) {
+        if (counts.empty() || counts[material].samples == 0) return;
+        const lookup_counts& n = counts[material];
+        double per_sample = 1 / double(n.samples);
+        if (traced) c.env_lookups = double(n.lookups) * per_sample;
+        if (filtered && n.lookups > 0) c.env_lookups *= 2 * double(n.probes) / double(n.lookups);
+        c.traced_rays = double(n.rays) * per_sample;
+    };
     const double pixels = double(s.film.width) * s.film.height;
     double covered = 0;
     for (const material_coverage& m : seen) {
         gpu_cost c = sample_cost(s, m.type, o, spec.settings.one_eta);
+        measured(c, size_t(m.index));
         add_total(c);
         r.material_cost[m.name] = c;
         double f = double(m.pixels) / pixels;
@@ -201,9 +235,13 @@ variant_result run_variant(const scene& s, const bvh& accel, const variant_spec&
         r.cost.sh_terms += f * c.sh_terms;
         r.cost.interpolated_attributes += f * c.interpolated_attributes;
         r.cost.ao_rays += f * c.ao_rays;
+        r.cost.traced_rays += f * c.traced_rays;
         r.cost.alu += f * c.alu;
     }
-    r.cost.env_lookups += 1 - covered;  // the background
+    gpu_cost background;  // one lookup
+    background.env_lookups = 1;
+    measured(background, s.materials.size());
+    r.cost.env_lookups += (1 - covered) * background.env_lookups;
     add_total(r.cost);
 
     metric_maps maps = compute_metric_maps(r.beauty, ref.average);

@@ -125,6 +125,24 @@ variant_spec describe_variant(const scene& s, const std::vector<material_coverag
         id.push_back(o.eval == evaluation::vertex ? "vertex" : "pixel");
         label.push_back(o.eval == evaluation::vertex ? "vectors per vertex" : "vectors per pixel");
     }
+    if (o.secondary == secondary_rays::object) {
+        id.push_back("glass-traced");
+        label.push_back("refraction through the glass object");
+    } else if (o.secondary == secondary_rays::scene) {
+        id.push_back("scene-traced");
+        label.push_back("reflections and refractions traced one bounce");
+    }
+    if (o.lookup.filter != lookup_filter::bilinear) {
+        std::string bias = o.lookup.lod_bias == 0 ? "" : fmt::format(", LOD bias {:.2f}", o.lookup.lod_bias);
+        std::string bias_id = o.lookup.lod_bias == 0 ? "" : fmt::format("-bias{:.2f}", o.lookup.lod_bias);
+        if (o.lookup.filter == lookup_filter::trilinear) {
+            id.push_back("trilinear" + bias_id);
+            label.push_back("trilinear lookups" + bias);
+        } else {
+            id.push_back(fmt::format("anisotropic{}{}", o.lookup.max_anisotropy, bias_id));
+            label.push_back(fmt::format("anisotropic lookups (up to {}x{})", o.lookup.max_anisotropy, bias));
+        }
+    }
     if (o.style == shading_style::toon) id = {"toon"}, label = {"toon shading"};
     variant_spec spec;
     spec.group = group;
@@ -155,6 +173,10 @@ void apply_group(variant_settings& into, const variant_settings& from, const std
         into.approx.eval = from.approx.eval;
     } else if (group == "eta") {
         into.one_eta = from.one_eta;
+    } else if (group == "lookup") {
+        into.approx.lookup = from.approx.lookup;
+    } else if (group == "secondary") {
+        into.approx.secondary = from.approx.secondary;
     } else if (group == "glossy") {
         into.glossy_width = from.glossy_width;
         into.glossy_height = from.glossy_height;
@@ -208,8 +230,20 @@ std::vector<variant_spec> study_variants(const scene& s, const std::vector<mater
     } else {
         skipped.push_back("refraction: the camera sees no glass");
     }
-    if (k.mirror || k.glass || k.glossy)
+    if (k.mirror || k.glass || k.glossy) {
         add("eval", [](variant_settings& v) { v.approx.eval = evaluation::vertex; });
+        // lookups filtered over each sample's share of the pixel (rung 0: a GPU's sampler)
+        add("lookup", [](variant_settings& v) { v.approx.lookup.filter = lookup_filter::trilinear; });
+        add("lookup", [](variant_settings& v) { v.approx.lookup.filter = lookup_filter::anisotropic; });
+        add("lookup", [](variant_settings& v) {
+            v.approx.lookup.filter = lookup_filter::anisotropic;
+            v.approx.lookup.lod_bias = matched_lod_bias;
+        });
+        // rays traced beyond the environment at infinity (rungs 2 and 3)
+        if (k.glass)
+            add("secondary", [](variant_settings& v) { v.approx.secondary = secondary_rays::object; });
+        add("secondary", [](variant_settings& v) { v.approx.secondary = secondary_rays::scene; });
+    }
     if (k.glossy)
         for (int w : {32, 64})
             add("glossy", [&](variant_settings& v) {

@@ -25,7 +25,8 @@ struct variant_settings {
 
 struct variant_spec {
     std::string id, label;
-    std::string group;  // irradiance | ao | fresnel | eval | eta | glossy | toon | baseline | recommended
+    // irradiance | ao | fresnel | eval | eta | glossy | lookup | secondary | toon | baseline | recommended
+    std::string group;
     variant_settings settings;
 };
 
@@ -63,7 +64,8 @@ variant_spec describe_variant(const scene& s, const std::vector<material_coverag
 
 /// Work per shaded sample as a GPU would do it (see study_variants.cpp's cost model).
 struct gpu_cost {
-    double env_lookups = 0, sh_terms = 0, interpolated_attributes = 0, ao_rays = 0, alu = 0, total = 0;
+    double env_lookups = 0, sh_terms = 0, interpolated_attributes = 0, ao_rays = 0, traced_rays = 0, alu = 0,
+           total = 0;
 };
 
 struct variant_result {

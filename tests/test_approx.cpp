@@ -173,23 +173,31 @@ namespace {
 
 // render_frame traces each sample's camera rays in packets of 4 x 4 pixels: every pixel the
 // same colour, bit for bit, as shade_pixel traces it one ray at a time, at a film size that
-// leaves partial blocks, with per-pixel AO (which draws from each pixel's sampler).
+// leaves partial blocks, with per-pixel AO (which draws from each pixel's sampler); and so with
+// filtered lookups on their grid of samples and with secondary rays traced through the scene.
 TEST(approx, packet_frame_equals_shade_pixel) {
     scene s = load_scene({std::string(IBLAB_SCENES) + "/default.json", "", 37, 23});
     bvh accel(s);
-    approx_options o;
-    o.spp = 2;
-    o.ao = ao_source::pixel;
-    o.ao_rays = 4;
-    approx_precomputation pre = precompute_approx(s, accel, o);
-    approx_frame frame = begin_frame(s, accel, o, pre);
-    image beauty(37, 23, 3);
-    render_frame(frame, beauty);
-    for (int y = 0; y < 23; ++y)
-        for (int x = 0; x < 37; ++x) {
-            vec3 c = shade_pixel(frame, x, y);
-            for (int k = 0; k < 3; ++k) ASSERT_EQ(beauty.at(x, y, k), c[k]) << x << ", " << y;
+    for (int variant = 0; variant < 2; ++variant) {
+        approx_options o;
+        o.spp = variant == 0 ? 2 : 4;
+        o.ao = ao_source::pixel;
+        o.ao_rays = 4;
+        if (variant == 1) {
+            o.lookup.filter = lookup_filter::anisotropic;
+            o.secondary = secondary_rays::scene;
         }
+        approx_precomputation pre = precompute_approx(s, accel, o);
+        approx_frame frame = begin_frame(s, accel, o, pre);
+        image beauty(37, 23, 3);
+        render_frame(frame, beauty);
+        for (int y = 0; y < 23; ++y)
+            for (int x = 0; x < 37; ++x) {
+                vec3 c = shade_pixel(frame, x, y);
+                for (int k = 0; k < 3; ++k)
+                    ASSERT_EQ(beauty.at(x, y, k), c[k]) << x << ", " << y << " variant " << variant;
+            }
+    }
 }
 
 }  // namespace

@@ -84,7 +84,7 @@ TEST(lookup_footprint, the_reflected_vectors_differential_is_its_change_across_t
             if (!hh || !px || !mx || !py || !my) continue;
             direction_differential di =
                 camera_ray_differential(v.s.camera, v.s.film, r.direction, v.tan_half, 1);
-            surface_differential sd = hit_differential(v.s, *hh, r, di);
+            surface_differential sd = hit_differential(v.s, *hh, r, {{}, {}, di});
             vec3 n = make_surface(v.s, *hh, -r.direction).ns;
             direction_differential dr = reflect_differential(r.direction, n, di, {sd.dndx, sd.dndy});
             vec3 fx = (*px - *mx) / (2 * h), fy = (*py - *my) / (2 * h);
@@ -201,6 +201,13 @@ TEST(lookup_footprint, each_mip_level_keeps_the_mean_and_halves_down_to_one_texe
         EXPECT_EQ(levels[0].rotation_deg, env.rotation_deg);
         for (size_t l = 0; l < 3; ++l)  // the sides even: the exact mean
             EXPECT_LT(max_abs(mean(levels[l]) - mean(env)), 1e-4f) << to_string(layout) << " " << l;
+        // a side of 1 averages the two texels beside each other (3 x 1 to 1 x 1: the first two)
+        if (layout == env_layout::latlong) {
+            const envmap &last = levels.back(), &above = levels[levels.size() - 2];
+            ASSERT_EQ(above.width, 3);
+            ASSERT_EQ(above.height, 1);
+            EXPECT_LT(max_abs(last.texels[0] - (above.texels[0] + above.texels[1]) / 2), 1e-6f);
+        }
         // a texel of level 1 is its 2 x 2 above
         const envmap& l0 = levels[0];
         vec3 box = (env.texels[0] + env.texels[1] + env.texels[size_t(env.width)] +
