@@ -40,13 +40,17 @@ nlohmann::json to_json(const approx_command_result& r) {
           {"max_anisotropy", o.lookup.max_anisotropy},
           {"lod_bias", o.lookup.lod_bias},
           {"secondary", to_string(o.secondary)},
-          {"max_glass_segments", o.max_glass_segments}}},
+          {"max_glass_segments", o.max_glass_segments},
+          {"probes", to_string(o.probes.projection)},
+          {"probe_size", o.probes.face_size},
+          {"probe_spp", o.probes.spp}}},
         {"seed", o.seed},
         {"seconds_sh_projection", frame.seconds_sh_projection},
         {"seconds_convolution", frame.seconds_convolution},
         {"seconds_ao_bake", frame.seconds_ao_bake},
         {"seconds_glossy_prefilter", frame.seconds_glossy_prefilter},
         {"seconds_mip_chains", frame.seconds_mip_chains},
+        {"seconds_probes", frame.seconds_probes},
         {"seconds_shading", frame.seconds_shading},
     };
 }

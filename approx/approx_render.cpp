@@ -50,12 +50,16 @@ float ambient_occlusion(const scene& s, const bvh& accel, const approx_options& 
 }
 
 // One map and the filter its lookups take; `counts`, where given, tallies them.
+// A local probe's map is looked up towards where the ray from `origin` meets its proxy.
 struct env_lookup {
     const envmap& map;
     const std::vector<envmap>& coarser;
     const lookup_settings& settings;
     lookup_counts* counts = nullptr;
+    const probe_geometry* probe = nullptr;
+    vec3 origin{};
     vec3 operator()(vec3 dir, const direction_differential& d) const {
+        if (probe) dir = probe_direction(*probe, origin, dir);
         if (!counts) return sample_filtered(map, coarser, dir, d, settings);
         int probes = 0;
         vec3 c = sample_filtered(map, coarser, dir, d, settings, &probes);
@@ -233,7 +237,11 @@ vec3 through_glass(const shading& c, const env_lookup& env, const hit& entry, co
             t = out, p = at.p, ng = at.ng, rd = exit;
             continue;
         }
-        if (own) return weight * env(out, exit.d);
+        if (own) {  // the map, or the probe towards where the exit ray meets its proxy
+            env_lookup from_exit = env;
+            from_exit.origin = at.p;
+            return weight * from_exit(out, exit.d);
+        }
         return weight * incoming(c, env, at.p, at.ng, out, exit, 0);
     }
     return weight * env(t, rd.d);  // too many segments: the map along the last one
@@ -247,9 +255,14 @@ vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const
     const approx_options& o = frame.options;
     const approx_precomputation& pre = frame.pre;
     const bool filtered = o.lookup.filter != lookup_filter::bilinear;
-    const env_lookup env{s.env, pre.env_mips, o.lookup, c.tally};
     vec3 wo = -r.direction;
     surface sf = make_surface(s, h, wo);
+    // the map at infinity, or the mesh's local probe where its lookups read the map
+    auto probe = pre.probes.find(h.mesh);
+    const bool probed = probe != pre.probes.end() && depth == 0 && o.secondary != secondary_rays::scene;
+    const env_lookup env = probed ? env_lookup{probe->second.map, probe->second.mips,      o.lookup,
+                                               c.tally,           &probe->second.geometry, sf.p}
+                                  : env_lookup{s.env, pre.env_mips, o.lookup, c.tally};
     if (o.style == shading_style::toon) {
         if (dot(wo, sf.ns) < 0) sf.ns = -sf.ns;
         return toon(o, pre, sf, wo);
@@ -292,7 +305,14 @@ vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const
         }
         case material_type::glossy: {
             auto [v, dv] = vectors();
-            const env_lookup glossy{pre.glossy.at(m.alpha),
+            const env_lookup glossy =
+                probed ? env_lookup{probe->second.glossy,
+                                    probe->second.glossy_mips,
+                                    o.lookup,
+                                    c.tally,
+                                    &probe->second.geometry,
+                                    sf.p}
+                       : env_lookup{pre.glossy.at(m.alpha),
                                     filtered ? pre.glossy_mips.at(m.alpha) : pre.env_mips, o.lookup, c.tally};
             return sf.base_color *
                    incoming(c, glossy, sf.p, ng_out, v.reflected, from_here(dv.reflected), depth);
@@ -425,8 +445,31 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
     if (lecture) {
         make_mip_chains(s, o, pre);
         make_glass_object_bvhs(s, o, pre);
+        make_reflection_probes(s, o, pre);
     }
     return pre;
+}
+
+void make_reflection_probes(const scene& s, const approx_options& o, approx_precomputation& pre) {
+    if (o.probes.projection == probe_projection::none) return;
+    auto start = stopwatch_clock::now();
+    const std::array<vec3, 2> bounds = scene_bounds(s);
+    const bool rendered = !pre.probes.empty();  // made before (the study's store): projected anew
+    for (int i = 0; i < int(s.meshes.size()); ++i) {
+        const material& m = s.materials[size_t(s.meshes[size_t(i)].material)];
+        if (m.type == material_type::lambertian) continue;
+        local_probe& probe = pre.probes[i];
+        probe.geometry = {o.probes.projection, mesh_centre(s.meshes[size_t(i)]), bounds};
+        if (!rendered) {
+            probe.map = render_probe(s, probe.geometry.centre, i, o.probes.face_size, o.probes.spp, o.seed);
+            if (m.type == material_type::glossy) probe.glossy = prefilter_glossy(probe.map, m.alpha);
+        }
+        if (o.lookup.filter != lookup_filter::bilinear && probe.mips.empty()) {
+            probe.mips = coarser_mip_levels(probe.map);
+            if (m.type == material_type::glossy) probe.glossy_mips = coarser_mip_levels(probe.glossy);
+        }
+    }
+    pre.seconds_probes = seconds_since(start);
 }
 
 void make_glass_object_bvhs(const scene& s, const approx_options& o, approx_precomputation& pre) {
@@ -587,6 +630,7 @@ approx_result render_approx(const scene& s, const bvh& accel, const approx_optio
     result.seconds_ao_bake = pre.seconds_ao_bake;
     result.seconds_glossy_prefilter = pre.seconds_glossy_prefilter;
     result.seconds_mip_chains = pre.seconds_mip_chains;
+    result.seconds_probes = pre.seconds_probes;
 
     auto start = stopwatch_clock::now();  // per frame: the vertex stage and the pixels
     approx_frame frame = begin_frame(s, accel, o, pre);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "approx/env_filter.h"
+#include "approx/reflection_probe.h"
 #include "approx/sh9.h"
 #include "core/enum_names.h"
 #include "core/image.h"
@@ -101,6 +102,9 @@ struct approx_options {
     // k x k grid over the pixel (spp = k^2) filtered over each one's cell from mip-mapped maps
     lookup_settings lookup;
     secondary_rays secondary = secondary_rays::environment;
+    // local reflection probes for mirror, glossy and glass meshes, read where their lookups would
+    // read the map at infinity (not with secondary = scene, whose rays see the scene itself)
+    probe_settings probes;
     int max_glass_segments = 8;  // inside glass (object, scene): then the map along the last direction
     toon_ramps toon;
 };
@@ -109,7 +113,7 @@ struct approx_result {
     image beauty;
     // precomputations apart from the per-frame shading, seconds
     double seconds_sh_projection = 0, seconds_convolution = 0, seconds_ao_bake = 0,
-           seconds_glossy_prefilter = 0, seconds_mip_chains = 0;
+           seconds_glossy_prefilter = 0, seconds_mip_chains = 0, seconds_probes = 0;
     double seconds_shading = 0;
 };
 
@@ -119,6 +123,14 @@ struct shading_vectors {
     vec3 reflected;
     std::array<vec3, 3> refracted;  // GLSL's zero vector under total internal reflection
     vec3 fresnel;
+};
+
+/// A mesh's reflection probe: where it stands, its cube map, the map prefiltered for the mesh's
+/// glossy lobe (a glossy mesh), and their mip chains where lookups are filtered.
+struct local_probe {
+    probe_geometry geometry;
+    envmap map, glossy;
+    std::vector<envmap> mips, glossy_mips;
 };
 
 /// What the per-frame shading reads, computed once for a scene: it depends on the options'
@@ -133,10 +145,12 @@ struct approx_precomputation {
     // coarser_mip_levels of the environment and of the maps above, for filtered lookups
     std::vector<envmap> env_mips, irradiance_mips;
     std::map<float, std::vector<envmap>> glossy_mips;
+    // probes.projection != none: a probe per mirror, glossy and glass mesh, by mesh index
+    std::map<int, local_probe> probes;
     // secondary = object: each glass mesh alone, by mesh index (its hits are mesh 0)
     std::map<int, std::shared_ptr<const bvh>> own_object;
     double seconds_sh_projection = 0, seconds_convolution = 0, seconds_ao_bake = 0,
-           seconds_glossy_prefilter = 0, seconds_mip_chains = 0;
+           seconds_glossy_prefilter = 0, seconds_mip_chains = 0, seconds_probes = 0;
 };
 
 /// `shaded`: the materials that will be shaded (by index; empty: every one), so that nothing is
@@ -147,6 +161,11 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
 /// The mip chains of the maps `pre` holds (the environment's, the irradiance map's and the glossy
 /// maps'), where the options filter their lookups; nothing for bilinear. Times them.
 void make_mip_chains(const scene& s, const approx_options& options, approx_precomputation& pre);
+
+/// With probes, the probe of each mirror, glossy and glass mesh (at its bounding box's centre,
+/// rendered without it), prefiltered and mip-mapped as its lookups need; probes already in `pre`
+/// (rendered with the same probe settings) only take the options' projection. Times it.
+void make_reflection_probes(const scene& s, const approx_options& options, approx_precomputation& pre);
 
 /// With secondary = object, a BVH of each glass mesh alone (pre.own_object).
 void make_glass_object_bvhs(const scene& s, const approx_options& options, approx_precomputation& pre);

@@ -296,6 +296,17 @@ void add_approx(CLI::App& app) {
                    "Segments followed inside glass (--secondary object or scene), then the map")
         ->check(positive)
         ->capture_default_str();
+    add_enum_option(
+        ap, "--probes", o.probes.projection,
+        "Local reflection probes of mirror, glossy and glass meshes (rendered by the path tracer at "
+        "each one's centre, it left out), looked up plain, box- or sphere-projected onto the scene's "
+        "bounds");
+    ap->add_option("--probe-size", o.probes.face_size, "Texels across a probe's cube face")
+        ->check(positive)
+        ->capture_default_str();
+    ap->add_option("--probe-spp", o.probes.spp, "The path tracer's samples per probe texel")
+        ->check(positive)
+        ->capture_default_str();
     add_enum_option(ap, "--style", o.style, "Each material's trick of the lecture, or the toon shader");
     add_enum_option(ap, "--shading", o.shading,
                     "Lambertian surfaces: AO x irradiance, or plus Fresnel x reflection map");
@@ -325,6 +336,11 @@ void add_approx(CLI::App& app) {
                     "--lookup bilinear reads the full-size map alone");
         warn_unused(ap, "--max-glass-segments", o.secondary == iblab::secondary_rays::environment,
                     "--secondary environment follows no ray into the glass");
+        for (const char* option : {"--probe-size", "--probe-spp"})
+            warn_unused(ap, option, o.probes.projection == iblab::probe_projection::none,
+                        "--probes none renders none");
+        warn_unused(ap, "--probes", o.secondary == iblab::secondary_rays::scene,
+                    "--secondary scene traces the scene itself, and reads no probe");
         warn_unused(ap, "--eta", !toon && !etas.empty(), "--etas gives each channel's eta");
         if (eta > 0) o.eta = eta;
         if (!etas.empty()) o.etas = parse_etas(etas);

@@ -68,7 +68,10 @@ json settings_json(const variant_spec& v) {
               {"etas", v.settings.one_eta ? "one" : "three"},
               {"spp", o.spp},
               {"lookup", to_string(o.lookup.filter)},
-              {"secondary", to_string(o.secondary)}};
+              {"secondary", to_string(o.secondary)},
+              {"probes", to_string(o.probes.projection)}};
+    if (o.probes.projection != probe_projection::none)
+        j["probe"] = {{"face_size", o.probes.face_size}, {"spp", o.probes.spp}};
     if (o.lookup.filter == lookup_filter::anisotropic) j["max_anisotropy"] = o.lookup.max_anisotropy;
     if (o.lookup.filter != lookup_filter::bilinear) j["lod_bias"] = o.lookup.lod_bias;
     if (o.irradiance == irradiance_source::map) j["map_size"] = {v.settings.map_width, v.settings.map_height};

@@ -90,6 +90,9 @@ size_t precompute_bytes(const scene& s, const approx_precomputation& pre, const 
         return n;
     };
     bytes += chain_bytes(pre.env_mips) + chain_bytes(pre.irradiance_mips);
+    for (const auto& [mesh, probe] : pre.probes)
+        bytes += (probe.map.texels.size() + probe.glossy.texels.size()) * 3 * sizeof(float) +
+                 chain_bytes(probe.mips) + chain_bytes(probe.glossy_mips);
     for (const auto& [alpha, levels] : pre.glossy_mips) bytes += chain_bytes(levels);
     (void)s;
     return bytes;
@@ -106,6 +109,9 @@ approx_precomputation precompute(const scene& s, const bvh& accel, const approx_
     approx_options bare = o;  // the SH projection and the toon light only
     bare.ao = ao_source::none;
     bare.irradiance = irradiance_source::sh9;
+    bare.lookup = {};
+    bare.secondary = secondary_rays::environment;
+    bare.probes = {};
     approx_precomputation pre = precompute_approx(s, accel, bare, {-1});
     const bool lecture = o.style == shading_style::lecture;
     seconds = has(material_type::lambertian) && o.irradiance == irradiance_source::sh9
@@ -155,6 +161,17 @@ approx_precomputation precompute(const scene& s, const bvh& accel, const approx_
         make_mip_chains(s, o, pre);
         seconds += pre.seconds_mip_chains;
         make_glass_object_bvhs(s, o, pre);
+        if (o.probes.projection != probe_projection::none) {
+            auto key = std::pair{o.probes.face_size, o.probes.spp};
+            if (!store.probes.count(key)) {
+                make_reflection_probes(s, o, pre);
+                store.probes[key] = {pre.probes, pre.seconds_probes};
+            } else {
+                pre.probes = store.probes[key].first;
+                make_reflection_probes(s, o, pre);
+            }
+            seconds += store.probes[key].second;
+        }
     }
     return pre;
 }

@@ -132,6 +132,13 @@ variant_spec describe_variant(const scene& s, const std::vector<material_coverag
         id.push_back("scene-traced");
         label.push_back("reflections and refractions traced one bounce");
     }
+    if (o.probes.projection != probe_projection::none && o.secondary != secondary_rays::scene) {
+        id.push_back(fmt::format("probe-{}-{}", to_string(o.probes.projection), o.probes.face_size));
+        label.push_back(fmt::format("local probes {}x{} ({})", o.probes.face_size, o.probes.face_size,
+                                    o.probes.projection == probe_projection::plain ? "plain"
+                                    : o.probes.projection == probe_projection::box ? "box-projected"
+                                                                                   : "sphere-projected"));
+    }
     if (o.lookup.filter != lookup_filter::bilinear) {
         std::string bias = o.lookup.lod_bias == 0 ? "" : fmt::format(", LOD bias {:.2f}", o.lookup.lod_bias);
         std::string bias_id = o.lookup.lod_bias == 0 ? "" : fmt::format("-bias{:.2f}", o.lookup.lod_bias);
@@ -177,6 +184,7 @@ void apply_group(variant_settings& into, const variant_settings& from, const std
         into.approx.lookup = from.approx.lookup;
     } else if (group == "secondary") {
         into.approx.secondary = from.approx.secondary;
+        into.approx.probes = from.approx.probes;
     } else if (group == "glossy") {
         into.glossy_width = from.glossy_width;
         into.glossy_height = from.glossy_height;
@@ -243,6 +251,9 @@ std::vector<variant_spec> study_variants(const scene& s, const std::vector<mater
         if (k.glass)
             add("secondary", [](variant_settings& v) { v.approx.secondary = secondary_rays::object; });
         add("secondary", [](variant_settings& v) { v.approx.secondary = secondary_rays::scene; });
+        // local probes rendered by the path tracer (rung 1), the same renders for every projection
+        for (probe_projection p : {probe_projection::plain, probe_projection::box, probe_projection::sphere})
+            add("secondary", [&](variant_settings& v) { v.approx.probes = {p, 64, 64}; });
     }
     if (k.glossy)
         for (int w : {32, 64})

@@ -86,6 +86,7 @@ struct precompute_store {
     std::map<int, std::pair<std::vector<std::vector<float>>, double>> vertex_ao;       // by ray count
     std::map<std::pair<int, int>, std::pair<envmap, double>> irradiance_maps;          // by size
     std::map<std::pair<int, int>, std::pair<std::map<float, envmap>, double>> glossy;  // by size, per alpha
+    std::map<std::pair<int, int>, std::pair<std::map<int, local_probe>, double>> probes;  // by face size, spp
 };
 
 /// Renders one variant (its precomputation, then `repeats` frames timed), measures it.

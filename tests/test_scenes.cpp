@@ -2,6 +2,10 @@
 
 #include <string>
 
+#include "compare/metrics.h"
+#include "renderer/render.h"
+#include "study/study_reference.h"
+
 namespace iblab::testing {
 
 mesh make_sphere(vec3 centre, float radius, int segments, int rings, bool smooth, int material) {
@@ -73,6 +77,25 @@ image box_reduced(const image& img, int width) {
 void write_small_sunrise(const std::string& path) {
     image small = box_reduced(read_image(std::string(IBLAB_TEST_DATA) + "/sunrise.exr"), 64);
     write_exr(path, {{"", &small}});
+}
+
+measured_scene with_truth(scene s, int spp, integrator_type integrator) {
+    measured_scene m{std::move(s), nullptr, {}, {}};
+    m.accel = std::make_unique<bvh>(m.s);
+    render_options gt;
+    gt.integrator = integrator;
+    gt.spp = spp;
+    gt.quiet = true;
+    gt.aovs = {aov_kind::material_id};
+    render_result r = render(m.s, *m.accel, gt);
+    m.truth = r.beauty;
+    m.material_id = r.layers[0].second;
+    return m;
+}
+
+double approx_relmse(const measured_scene& m, const approx_options& o, int material) {
+    image img = render_approx(m.s, *m.accel, o).beauty;
+    return errors_over(img, m.truth, material_mask(m.material_id, material), -1).relmse;
 }
 
 material lambertian(vec3 albedo) {

@@ -1,7 +1,12 @@
 // Scenes built in code for the analytic tests.
 #pragma once
 
+#include <memory>
+
+#include "approx/approx_render.h"
 #include "core/image.h"
+#include "renderer/bvh.h"
+#include "renderer/integrator.h"
 #include "scene/scene.h"
 
 namespace iblab::testing {
@@ -26,6 +31,17 @@ image box_reduced(const image& img, int width);
 /// The test map (tests/data/sunrise.exr) box-filtered to 64 x 32 and written to `path`: a real
 /// map small enough for a study on a tiny film.
 void write_small_sunrise(const std::string& path);
+
+/// A scene with its BVH and the ground truth's render of it (`integrator`, spp), its material ids.
+struct measured_scene {
+    scene s;
+    std::unique_ptr<bvh> accel;
+    image truth, material_id;
+};
+measured_scene with_truth(scene s, int spp, integrator_type integrator);
+
+/// relMSE over the pixels wholly of `material` of the approximation's render against the truth.
+double approx_relmse(const measured_scene& m, const approx_options& o, int material);
 
 material lambertian(vec3 albedo);
 material mirror(vec3 reflectance = vec3(1));

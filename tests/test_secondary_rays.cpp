@@ -5,40 +5,22 @@
 #include <gtest/gtest.h>
 
 #include "approx/approx_render.h"
-#include "compare/metrics.h"
 #include "core/image.h"
 #include "renderer/render.h"
-#include "study/study_reference.h"
 #include "tests/temp_files.h"
 #include "tests/test_scenes.h"
 
 namespace iblab {
 namespace {
 
-struct measured_scene {
-    scene s;
-    std::unique_ptr<bvh> accel;
-    image truth, material_id;
-};
+using testing::measured_scene;
 
-// The direct integrator's render of the scene, and its material ids.
 measured_scene with_truth(scene s, int spp) {
-    measured_scene m{std::move(s), nullptr, {}, {}};
-    m.accel = std::make_unique<bvh>(m.s);
-    render_options gt;
-    gt.integrator = integrator_type::direct;
-    gt.spp = spp;
-    gt.quiet = true;
-    gt.aovs = {aov_kind::material_id};
-    render_result r = render(m.s, *m.accel, gt);
-    m.truth = r.beauty;
-    m.material_id = r.layers[0].second;
-    return m;
+    return testing::with_truth(std::move(s), spp, integrator_type::direct);
 }
 
 double relmse_on(const measured_scene& m, const approx_options& o, int material) {
-    image img = render_approx(m.s, *m.accel, o).beauty;
-    return errors_over(img, m.truth, material_mask(m.material_id, material), -1).relmse;
+    return testing::approx_relmse(m, o, material);
 }
 
 TEST(secondary_rays, a_mirror_traced_one_bounce_sees_the_wall_the_environment_does_not) {

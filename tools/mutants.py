@@ -176,6 +176,12 @@ MUTANTS = [
     ("internal_reflection_not_counted", "approx/approx_render.cpp",
      "if (c.tally) c.tally->internal_reflections += 1;", "(void)0;",
      "total internal reflections followed but not counted", "secondary_rays.*"),
+    ("probe_face_upside_down", "approx/reflection_probe.cpp",
+     "around.camera.up = -ta;", "around.camera.up = ta;",
+     "a probe's faces rendered upside down", "reflection_probes.*"),
+    ("box_projection_from_the_surface", "approx/reflection_probe.cpp",
+     "vec3 to = p + dir * t - probe.centre;", "vec3 to = dir * t;",
+     "the box-projected lookup taken from the surface point, not the probe's centre", "reflection_probes.*"),
 ]
 
 
