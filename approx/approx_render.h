@@ -1,8 +1,11 @@
 // The scene as a real-time renderer of the lecture draws it: the ground truth's camera rays
-// (same pixel, same sample positions), then per material its image-based-lighting trick:
-// Lambertian as albedo / pi * AO * E(n), mirror by reflection mapping, glass by env-map
-// refraction mixed with reflection by Fresnel (Schlick or exact, one eta per channel for
-// dispersion), glossy metal from a prefiltered map, the background from the environment.
+// (same pixel, same sample positions; a GPU's grid of samples where lookups are filtered), then
+// per material its image-based-lighting trick: Lambertian as albedo / pi * AO * E(n), mirror by
+// reflection mapping, glass by env-map refraction mixed with reflection by Fresnel (Schlick or
+// exact, one eta per channel for dispersion), glossy metal from a prefiltered map, the background
+// from the environment. Beyond the lecture, the rungs engines climb: lookups filtered over the
+// pixel's footprint, local reflection probes, refraction through the object's back faces, and
+// reflections and refractions traced one bounce through the scene.
 #pragma once
 
 #include <array>
