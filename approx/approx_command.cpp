@@ -42,6 +42,7 @@ nlohmann::json to_json(const approx_command_result& r) {
           {"secondary", to_string(o.secondary)},
           {"max_glass_segments", o.max_glass_segments},
           {"probes", to_string(o.probes.projection)},
+          {"diffuse_probes", o.probes.diffuse},
           {"probe_size", o.probes.face_size},
           {"probe_spp", o.probes.spp}}},
         {"seed", o.seed},

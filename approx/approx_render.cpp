@@ -69,10 +69,11 @@ struct env_lookup {
     }
 };
 
-vec3 irradiance(const scene& s, const approx_options& o, const approx_precomputation& pre,
+// `light` and `window`: the map's SH and its window, or a local probe's.
+vec3 irradiance(const scene& s, const approx_options& o, const sh9& light, const std::array<float, 3>& window,
                 const env_lookup& irradiance_map, vec3 n, const direction_differential& dn) {
     switch (o.irradiance) {
-        case irradiance_source::sh9: return sh9_irradiance(pre.light, n, pre.window);
+        case irradiance_source::sh9: return sh9_irradiance(light, n, window);
         case irradiance_source::map: return irradiance_map(n, dn);
         case irradiance_source::exact: return convolved_irradiance(s.env, n);
     }
@@ -257,9 +258,13 @@ vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const
     const bool filtered = o.lookup.filter != lookup_filter::bilinear;
     vec3 wo = -r.direction;
     surface sf = make_surface(s, h, wo);
-    // the map at infinity, or the mesh's local probe where its lookups read the map
-    auto probe = pre.probes.find(h.mesh);
-    const bool probed = probe != pre.probes.end() && depth == 0 && o.secondary != secondary_rays::scene;
+    const material& m = s.materials[size_t(s.meshes[size_t(h.mesh)].material)];
+    // the map at infinity, or the mesh's local probe where its lookups read the map (its SH, a
+    // Lambertian mesh's irradiance)
+    auto probe = depth == 0 ? pre.probes.find(h.mesh) : pre.probes.end();
+    const bool probed = probe != pre.probes.end() && m.type != material_type::lambertian &&
+                        o.secondary != secondary_rays::scene;
+    const bool diffuse_probe = probe != pre.probes.end() && m.type == material_type::lambertian;
     const env_lookup env = probed ? env_lookup{probe->second.map, probe->second.mips,      o.lookup,
                                                c.tally,           &probe->second.geometry, sf.p}
                                   : env_lookup{s.env, pre.env_mips, o.lookup, c.tally};
@@ -267,7 +272,6 @@ vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const
         if (dot(wo, sf.ns) < 0) sf.ns = -sf.ns;
         return toon(o, pre, sf, wo);
     }
-    const material& m = s.materials[size_t(s.meshes[size_t(h.mesh)].material)];
     surface_differential sd{};
     if (filtered) sd = hit_differential(s, h, r, rd);
     vec3 n_out = dot(wo, sf.ns) >= 0 ? sf.ns : -sf.ns;  // the lecture's shaders see the outside only
@@ -291,7 +295,10 @@ vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const
             float side = dot(sf.ns, sd.ns) < 0 ? -1.0f : 1.0f;
             direction_differential dn{sd.dndx * side, sd.dndy * side};
             const env_lookup map{pre.irradiance_map, pre.irradiance_mips, o.lookup, c.tally};
-            vec3 diffuse = sf.base_color * inv_pi * visibility * irradiance(s, o, pre, map, sf.ns, dn);
+            const sh9& light = diffuse_probe ? probe->second.light : pre.light;
+            const std::array<float, 3>& window = diffuse_probe ? probe->second.window : pre.window;
+            vec3 diffuse =
+                sf.base_color * inv_pi * visibility * irradiance(s, o, light, window, map, sf.ns, dn);
             if (o.shading == lambertian_shading::diffuse) return diffuse;
             // ao+reflect: the lecture's sum, the reflection weighted by the Fresnel ratio
             auto [v, dv] = vectors();
@@ -451,20 +458,28 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
 }
 
 void make_reflection_probes(const scene& s, const approx_options& o, approx_precomputation& pre) {
-    if (o.probes.projection == probe_projection::none) return;
+    if (o.probes.projection == probe_projection::none && !o.probes.diffuse) return;
     auto start = stopwatch_clock::now();
     const std::array<vec3, 2> bounds = scene_bounds(s);
     const bool rendered = !pre.probes.empty();  // made before (the study's store): projected anew
     for (int i = 0; i < int(s.meshes.size()); ++i) {
         const material& m = s.materials[size_t(s.meshes[size_t(i)].material)];
-        if (m.type == material_type::lambertian) continue;
+        const bool diffuse = m.type == material_type::lambertian;
+        if (diffuse ? !o.probes.diffuse : o.probes.projection == probe_projection::none) continue;
+        // a flat mesh (a floor, a wall) keeps the map's SH: its centre lies on it, where no probe
+        // of what it sees can stand
+        if (diffuse && is_flat(s.meshes[size_t(i)])) continue;
         local_probe& probe = pre.probes[i];
         probe.geometry = {o.probes.projection, mesh_centre(s.meshes[size_t(i)]), bounds};
         if (!rendered) {
             probe.map = render_probe(s, probe.geometry.centre, i, o.probes.face_size, o.probes.spp, o.seed);
             if (m.type == material_type::glossy) probe.glossy = prefilter_glossy(probe.map, m.alpha);
+            if (diffuse) {
+                probe.light = project_sh9(probe.map);
+                probe.window = sh9_window_weights(probe.light, o.window);
+            }
         }
-        if (o.lookup.filter != lookup_filter::bilinear && probe.mips.empty()) {
+        if (o.lookup.filter != lookup_filter::bilinear && probe.mips.empty() && !diffuse) {
             probe.mips = coarser_mip_levels(probe.map);
             if (m.type == material_type::glossy) probe.glossy_mips = coarser_mip_levels(probe.glossy);
         }

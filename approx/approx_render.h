@@ -128,12 +128,15 @@ struct shading_vectors {
     vec3 fresnel;
 };
 
-/// A mesh's reflection probe: where it stands, its cube map, the map prefiltered for the mesh's
-/// glossy lobe (a glossy mesh), and their mip chains where lookups are filtered.
+/// A mesh's local probe: where it stands, its cube map, the map prefiltered for the mesh's glossy
+/// lobe (a glossy mesh), their mip chains where lookups are filtered, and the map's 9-term SH (a
+/// Lambertian mesh).
 struct local_probe {
     probe_geometry geometry;
     envmap map, glossy;
     std::vector<envmap> mips, glossy_mips;
+    sh9 light;
+    std::array<float, 3> window{1, 1, 1};
 };
 
 /// What the per-frame shading reads, computed once for a scene: it depends on the options'
@@ -148,7 +151,8 @@ struct approx_precomputation {
     // coarser_mip_levels of the environment and of the maps above, for filtered lookups
     std::vector<envmap> env_mips, irradiance_mips;
     std::map<float, std::vector<envmap>> glossy_mips;
-    // probes.projection != none: a probe per mirror, glossy and glass mesh, by mesh index
+    // a probe per mirror, glossy and glass mesh (probes.projection != none) and per Lambertian one
+    // (probes.diffuse), by mesh index
     std::map<int, local_probe> probes;
     // secondary = object: each glass mesh alone, by mesh index (its hits are mesh 0)
     std::map<int, std::shared_ptr<const bvh>> own_object;
@@ -165,9 +169,10 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
 /// maps'), where the options filter their lookups; nothing for bilinear. Times them.
 void make_mip_chains(const scene& s, const approx_options& options, approx_precomputation& pre);
 
-/// With probes, the probe of each mirror, glossy and glass mesh (at its bounding box's centre,
-/// rendered without it), prefiltered and mip-mapped as its lookups need; probes already in `pre`
-/// (rendered with the same probe settings) only take the options' projection. Times it.
+/// With probes, the probe of each mirror, glossy and glass mesh (projection != none) and of each
+/// Lambertian one (diffuse), at its bounding box's centre, rendered without it, prefiltered,
+/// projected to SH and mip-mapped as its lookups need; probes already in `pre` (rendered with the
+/// same probe settings) only take the options' projection. Times it.
 void make_reflection_probes(const scene& s, const approx_options& options, approx_precomputation& pre);
 
 /// With secondary = object, a BVH of each glass mesh alone (pre.own_object).

@@ -20,9 +20,10 @@ template <>
 inline constexpr auto& enum_names<probe_projection> = probe_projection_names;
 
 struct probe_settings {
-    probe_projection projection = probe_projection::none;
-    int face_size = 64;  // texels across a cube face
-    int spp = 64;        // the path tracer's samples per texel
+    probe_projection projection = probe_projection::none;  // of mirror, glossy and glass meshes
+    bool diffuse = false;  // Lambertian meshes: 9-term SH irradiance from a probe at their centre
+    int face_size = 64;    // texels across a cube face
+    int spp = 64;          // the path tracer's samples per texel
 };
 
 /// Where a probe stands and the proxy its lookups are corrected with.
@@ -43,5 +44,9 @@ vec3 probe_direction(const probe_geometry& probe, vec3 p, vec3 dir);
 
 /// The centre of a mesh's bounding box.
 vec3 mesh_centre(const mesh& m);
+
+/// Whether the mesh's bounding box is flat: thinner along an axis than a thousandth of its largest
+/// side.
+bool is_flat(const mesh& m);
 
 }  // namespace iblab

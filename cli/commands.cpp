@@ -301,6 +301,8 @@ void add_approx(CLI::App& app) {
         "Local reflection probes of mirror, glossy and glass meshes (rendered by the path tracer at "
         "each one's centre, it left out), looked up plain, box- or sphere-projected onto the scene's "
         "bounds");
+    ap->add_flag("--diffuse-probes", o.probes.diffuse,
+                 "Lambertian meshes: 9-term SH irradiance from a probe at their centre (it left out)");
     ap->add_option("--probe-size", o.probes.face_size, "Texels across a probe's cube face")
         ->check(positive)
         ->capture_default_str();
@@ -337,8 +339,8 @@ void add_approx(CLI::App& app) {
         warn_unused(ap, "--max-glass-segments", o.secondary == iblab::secondary_rays::environment,
                     "--secondary environment follows no ray into the glass");
         for (const char* option : {"--probe-size", "--probe-spp"})
-            warn_unused(ap, option, o.probes.projection == iblab::probe_projection::none,
-                        "--probes none renders none");
+            warn_unused(ap, option, o.probes.projection == iblab::probe_projection::none && !o.probes.diffuse,
+                        "no probe is asked for (--probes, --diffuse-probes)");
         warn_unused(ap, "--probes", o.secondary == iblab::secondary_rays::scene,
                     "--secondary scene traces the scene itself, and reads no probe");
         warn_unused(ap, "--eta", !toon && !etas.empty(), "--etas gives each channel's eta");

@@ -69,8 +69,9 @@ json settings_json(const variant_spec& v) {
               {"spp", o.spp},
               {"lookup", to_string(o.lookup.filter)},
               {"secondary", to_string(o.secondary)},
-              {"probes", to_string(o.probes.projection)}};
-    if (o.probes.projection != probe_projection::none)
+              {"probes", to_string(o.probes.projection)},
+              {"diffuse_probes", o.probes.diffuse}};
+    if (o.probes.projection != probe_projection::none || o.probes.diffuse)
         j["probe"] = {{"face_size", o.probes.face_size}, {"spp", o.probes.spp}};
     if (o.lookup.filter == lookup_filter::anisotropic) j["max_anisotropy"] = o.lookup.max_anisotropy;
     if (o.lookup.filter != lookup_filter::bilinear) j["lod_bias"] = o.lookup.lod_bias;

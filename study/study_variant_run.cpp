@@ -161,8 +161,9 @@ approx_precomputation precompute(const scene& s, const bvh& accel, const approx_
         make_mip_chains(s, o, pre);
         seconds += pre.seconds_mip_chains;
         make_glass_object_bvhs(s, o, pre);
-        if (o.probes.projection != probe_projection::none) {
-            auto key = std::pair{o.probes.face_size, o.probes.spp};
+        if (o.probes.projection != probe_projection::none || o.probes.diffuse) {
+            auto key = std::tuple{o.probes.face_size, o.probes.spp, o.probes.diffuse,
+                                  o.probes.projection != probe_projection::none};
             if (!store.probes.count(key)) {
                 make_reflection_probes(s, o, pre);
                 store.probes[key] = {pre.probes, pre.seconds_probes};

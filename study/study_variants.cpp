@@ -72,8 +72,10 @@ variant_spec describe_variant(const scene& s, const std::vector<material_coverag
     if (k.lambertian) {
         switch (o.irradiance) {
             case irradiance_source::sh9:
-                id.push_back(fmt::format("sh9-{}", window_name(o.window)));
-                label.push_back(fmt::format("9-term SH ({})", window_name(o.window)));
+                id.push_back(
+                    fmt::format("sh9-{}{}", window_name(o.window), o.probes.diffuse ? "-probes" : ""));
+                label.push_back(fmt::format("9-term SH ({}){}", window_name(o.window),
+                                            o.probes.diffuse ? " of local probes" : ""));
                 break;
             case irradiance_source::map:
                 id.push_back(fmt::format("map-{}x{}", v.map_width, v.map_height));
@@ -165,6 +167,7 @@ variant_spec describe_variant(const scene& s, const std::vector<material_coverag
 void apply_group(variant_settings& into, const variant_settings& from, const std::string& group) {
     if (group == "irradiance") {
         into.approx.irradiance = from.approx.irradiance;
+        into.approx.probes.diffuse = from.approx.probes.diffuse;
         into.approx.window = from.approx.window;
         into.map_width = from.map_width;
         into.map_height = from.map_height;
@@ -184,7 +187,7 @@ void apply_group(variant_settings& into, const variant_settings& from, const std
         into.approx.lookup = from.approx.lookup;
     } else if (group == "secondary") {
         into.approx.secondary = from.approx.secondary;
-        into.approx.probes = from.approx.probes;
+        into.approx.probes.projection = from.approx.probes.projection;
     } else if (group == "glossy") {
         into.glossy_width = from.glossy_width;
         into.glossy_height = from.glossy_height;
@@ -207,6 +210,8 @@ std::vector<variant_spec> study_variants(const scene& s, const std::vector<mater
     if (k.lambertian) {
         for (sh_window w : {sh_window::hann, sh_window::lanczos, sh_window::non_negative})
             add("irradiance", [&](variant_settings& v) { v.approx.window = w; });
+        // SH9 of a probe the path tracer renders at each Lambertian mesh's centre (rung 1)
+        add("irradiance", [](variant_settings& v) { v.approx.probes.diffuse = true; });
         for (int w : {16, 32, 64})
             add("irradiance", [&](variant_settings& v) {
                 v.approx.irradiance = irradiance_source::map;
@@ -253,7 +258,7 @@ std::vector<variant_spec> study_variants(const scene& s, const std::vector<mater
         add("secondary", [](variant_settings& v) { v.approx.secondary = secondary_rays::scene; });
         // local probes rendered by the path tracer (rung 1), the same renders for every projection
         for (probe_projection p : {probe_projection::plain, probe_projection::box, probe_projection::sphere})
-            add("secondary", [&](variant_settings& v) { v.approx.probes = {p, 64, 64}; });
+            add("secondary", [&](variant_settings& v) { v.approx.probes.projection = p; });
     }
     if (k.glossy)
         for (int w : {32, 64})

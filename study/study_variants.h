@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "approx/approx_render.h"
@@ -86,7 +87,8 @@ struct precompute_store {
     std::map<int, std::pair<std::vector<std::vector<float>>, double>> vertex_ao;       // by ray count
     std::map<std::pair<int, int>, std::pair<envmap, double>> irradiance_maps;          // by size
     std::map<std::pair<int, int>, std::pair<std::map<float, envmap>, double>> glossy;  // by size, per alpha
-    std::map<std::pair<int, int>, std::pair<std::map<int, local_probe>, double>> probes;  // by face size, spp
+    // by face size, spp, and which meshes have one (Lambertian, the others)
+    std::map<std::tuple<int, int, bool, bool>, std::pair<std::map<int, local_probe>, double>> probes;
 };
 
 /// Renders one variant (its precomputation, then `repeats` frames timed), measures it.

@@ -7,6 +7,7 @@
 #include "approx/approx_render.h"
 #include "approx/reflection_probe.h"
 #include "renderer/render.h"
+#include "study/study_reference.h"
 #include "tests/temp_files.h"
 #include "tests/test_scenes.h"
 
@@ -56,7 +57,7 @@ TEST(reflection_probes, a_mirror_beside_a_coloured_wall_sees_the_wall_in_its_pro
     approx_options o;
     o.spp = 16;  // at 4 the map's fine detail aliases: 0.013 of the probe's 0.024 without the wall
     double at_infinity = testing::approx_relmse(m, o, 0);
-    o.probes = {probe_projection::plain, 64, 256};
+    o.probes = {probe_projection::plain, false, 64, 256};
     double plain = testing::approx_relmse(m, o, 0);
     EXPECT_LT(plain, at_infinity / 10) << at_infinity << " " << plain;
 }
@@ -83,11 +84,42 @@ TEST(reflection_probes, box_projection_takes_the_parallax_out_of_a_mirror_off_th
     measured_scene m = testing::with_truth(std::move(s), 512, integrator_type::path);
     approx_options o;
     o.spp = 16;
-    o.probes = {probe_projection::plain, 64, 128};  // at 32 texels the walls' edges blur: 0.015
+    o.probes = {probe_projection::plain, false, 64, 128};  // at 32 texels the walls' edges blur: 0.015
     double plain = testing::approx_relmse(m, o, 0);
     o.probes.projection = probe_projection::box;
     double box = testing::approx_relmse(m, o, 0);
     EXPECT_LT(box, plain / 10) << plain << " " << box;
+}
+
+TEST(reflection_probes, a_diffuse_ball_takes_the_floors_bounce_from_its_probes_sh) {
+    // a white ball over a red floor under L = 1 from above and 0 below: the map's SH lights the
+    // ball's underside with nothing, the truth with the floor's red; SH9 of a probe at the ball's
+    // centre (the ball left out) holds the floor. The floor is flat and keeps the map's SH.
+    envmap sky = constant_envmap(vec3(0), 64, 32);
+    for (int t = 0; t < sky.texel_count() / 2; ++t) sky.texels[size_t(t)] = vec3(1);
+    scene s = testing::make_scene({testing::make_sphere({0, 0.6f, 0}, 0.4f, 96, 48, true, 0),
+                                   testing::make_quad({0, 0, 0}, {0, 1, 0}, 12, 1)},
+                                  {testing::lambertian(vec3(0.8f)), testing::lambertian({0.8f, 0.2f, 0.1f})},
+                                  sky, look_at({0, 0.45f, 2}, {0, 0.5f, 0}, {0, 1, 0}, 0.6f), 64, 64);
+    measured_scene m = testing::with_truth(std::move(s), 512, integrator_type::path);
+    approx_options o;
+    o.spp = 4;
+    o.ao = ao_source::none;
+    image map_sh = render_approx(m.s, *m.accel, o).beauty;
+    double from_map = testing::approx_relmse(m, o, 0);
+    o.probes = {probe_projection::none, true, 32, 128};
+    image probe_sh = render_approx(m.s, *m.accel, o).beauty;
+    double from_probe = testing::approx_relmse(m, o, 0);
+    EXPECT_LT(from_probe, from_map / 3) << from_map << " " << from_probe;
+    pixel_mask floor = material_mask(m.material_id, 1);
+    size_t floor_pixels = 0;
+    for (size_t i = 0; i < floor.size(); ++i)
+        if (floor[i]) {
+            ++floor_pixels;
+            for (int c = 0; c < 3; ++c)
+                ASSERT_EQ(probe_sh.data[i * 3 + size_t(c)], map_sh.data[i * 3 + size_t(c)]);
+        }
+    EXPECT_GT(floor_pixels, 100u);
 }
 
 }  // namespace

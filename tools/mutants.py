@@ -182,6 +182,12 @@ MUTANTS = [
     ("box_projection_from_the_surface", "approx/reflection_probe.cpp",
      "vec3 to = p + dir * t - probe.centre;", "vec3 to = dir * t;",
      "the box-projected lookup taken from the surface point, not the probe's centre", "reflection_probes.*"),
+    ("diffuse_probe_sh_unused", "approx/approx_render.cpp",
+     "const sh9& light = diffuse_probe ? probe->second.light : pre.light;", "const sh9& light = pre.light;",
+     "a Lambertian mesh's probe rendered but its SH not read", "reflection_probes.*"),
+    ("flat_meshes_probed", "approx/reflection_probe.cpp",
+     "return smallest <= 1e-3f * largest;", "return false;",
+     "a floor given a probe at its own centre", "reflection_probes.*"),
 ]
 
 
