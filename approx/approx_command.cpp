@@ -43,6 +43,7 @@ nlohmann::json to_json(const approx_command_result& r) {
           {"max_glass_segments", o.max_glass_segments},
           {"probes", to_string(o.probes.projection)},
           {"diffuse_probes", o.probes.diffuse},
+          {"traced_lights", o.traced_lights},
           {"probe_size", o.probes.face_size},
           {"probe_spp", o.probes.spp}}},
         {"seed", o.seed},

@@ -70,12 +70,13 @@ struct env_lookup {
 };
 
 // `light` and `window`: the map's SH and its window, or a local probe's.
-vec3 irradiance(const scene& s, const approx_options& o, const sh9& light, const std::array<float, 3>& window,
-                const env_lookup& irradiance_map, vec3 n, const direction_differential& dn) {
+vec3 irradiance(const scene& s, const approx_options& o, const approx_precomputation& pre, const sh9& light,
+                const std::array<float, 3>& window, const env_lookup& irradiance_map, vec3 n,
+                const direction_differential& dn) {
     switch (o.irradiance) {
         case irradiance_source::sh9: return sh9_irradiance(light, n, window);
         case irradiance_source::map: return irradiance_map(n, dn);
-        case irradiance_source::exact: return convolved_irradiance(s.env, n);
+        case irradiance_source::exact: return convolved_irradiance(diffuse_map(s, pre), n);
     }
     return vec3(0);
 }
@@ -248,6 +249,32 @@ vec3 through_glass(const shading& c, const env_lookup& env, const hit& entry, co
     return weight * env(t, rd.d);  // too many segments: the map along the last one
 }
 
+// With traced lights, the irradiance at a Lambertian surface from the map's dominant light and the
+// scene's punctual lights, each seen through a shadow ray.
+vec3 traced_light(const shading& c, const surface& sf) {
+    const approx_frame& frame = c.frame;
+    if (!frame.options.traced_lights) return vec3(0);
+    vec3 e;
+    auto add = [&](vec3 towards, vec3 irradiance, float distance) {
+        float cos_theta = dot(sf.ns, towards);
+        if (cos_theta <= 0 || dot(sf.ng, towards) <= 0) return;
+        ray shadow = spawn_ray(sf.p, sf.ng, towards, distance);
+        if (c.tally) c.tally->rays += 1;
+        if (!frame.accel.occluded(shadow)) e += irradiance * cos_theta;
+    };
+    if (frame.pre.sun.found) add(frame.pre.sun.direction, frame.pre.sun.irradiance, INFINITY);
+    for (const punctual_light& l : frame.s.lights) {
+        if (l.type == punctual_light::kind::directional) {
+            add(-l.direction, l.intensity, INFINITY);
+        } else {
+            vec3 to = l.position - sf.p;
+            float d2 = dot(to, to);
+            if (d2 > 0) add(to / std::sqrt(d2), l.intensity / d2, std::sqrt(d2));
+        }
+    }
+    return e;
+}
+
 // The colour of ray r (its differentials rd) at its hit h: the material's trick; depth 0 for the
 // camera's hits, 1 for a traced bounce's (shaded with map lookups alone, vectors per pixel).
 vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const hit& h, int depth) {
@@ -298,7 +325,8 @@ vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const
             const sh9& light = diffuse_probe ? probe->second.light : pre.light;
             const std::array<float, 3>& window = diffuse_probe ? probe->second.window : pre.window;
             vec3 diffuse =
-                sf.base_color * inv_pi * visibility * irradiance(s, o, light, window, map, sf.ns, dn);
+                sf.base_color * inv_pi *
+                (visibility * irradiance(s, o, pre, light, window, map, sf.ns, dn) + traced_light(c, sf));
             if (o.shading == lambertian_shading::diffuse) return diffuse;
             // ao+reflect: the lecture's sum, the reflection weighted by the Fresnel ratio
             auto [v, dv] = vectors();
@@ -372,6 +400,10 @@ vec3 shade_sample(const approx_frame& frame, const ray& r, const std::optional<h
 
 }  // namespace
 
+const envmap& diffuse_map(const scene& s, const approx_precomputation& pre) {
+    return pre.rest.texels.empty() ? s.env : pre.rest;
+}
+
 float ramp(const std::vector<float>& values, float t) {
     if (values.empty()) return 1;
     int i = std::clamp(int(t * float(values.size())), 0, int(values.size()) - 1);
@@ -406,7 +438,12 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
         return shaded.empty() || std::find(shaded.begin(), shaded.end(), material) != shaded.end();
     };
     auto start = stopwatch_clock::now();
-    pre.light = project_sh9(s.env);
+    if (o.traced_lights) {
+        light_split split = split_dominant_light(s.env);
+        pre.sun = split.light;
+        if (split.light.found) pre.rest = std::move(split.rest);
+    }
+    pre.light = project_sh9(diffuse_map(s, pre));
     pre.window = sh9_window_weights(pre.light, o.window);
     pre.seconds_sh_projection = seconds_since(start);
     // the toon shader's light: the scene's directional light, else the environment's dominant
@@ -426,7 +463,7 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
     const bool lecture = o.style == shading_style::lecture;  // the toon shader needs neither AO nor maps
     if (lecture && o.irradiance == irradiance_source::map) {
         start = stopwatch_clock::now();
-        pre.irradiance_map = convolve_irradiance(s.env, 128, 64);
+        pre.irradiance_map = convolve_irradiance(diffuse_map(s, pre), 128, 64);
         pre.seconds_convolution = seconds_since(start);
     }
     if (lecture && o.ao == ao_source::vertex) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "approx/dominant_light.h"
 #include "approx/env_filter.h"
 #include "approx/reflection_probe.h"
 #include "approx/sh9.h"
@@ -108,6 +109,10 @@ struct approx_options {
     // local reflection probes for mirror, glossy and glass meshes, read where their lookups would
     // read the map at infinity (not with secondary = scene, whose rays see the scene itself)
     probe_settings probes;
+    // Lambertian surfaces: the map's dominant light (dominant_light.h) cut out and lit with a
+    // ray-traced shadow (the ideal shadow map), and so the scene's punctual lights; the rest of the
+    // map through the irradiance trick
+    bool traced_lights = false;
     int max_glass_segments = 8;  // inside glass (object, scene): then the map along the last direction
     toon_ramps toon;
 };
@@ -142,9 +147,11 @@ struct local_probe {
 /// What the per-frame shading reads, computed once for a scene: it depends on the options'
 /// irradiance, window, AO, style and seed, not on eta, etas, fresnel or fresnel_power.
 struct approx_precomputation {
-    sh9 light;
+    sh9 light;  // of the map, or with traced lights of what is left when its dominant light is cut out
     std::array<float, 3> window{1, 1, 1};
-    vec3 toon_light;  // towards the key light
+    dominant_light sun;  // traced lights: the map's, if it has one
+    envmap rest;         // ... and the map without it (empty: the map is lit whole)
+    vec3 toon_light;     // towards the key light
     envmap irradiance_map;
     std::vector<std::vector<float>> vertex_ao;  // per mesh
     std::map<float, envmap> glossy;             // per alpha
@@ -164,6 +171,10 @@ struct approx_precomputation {
 /// baked or prefiltered for the others.
 approx_precomputation precompute_approx(const scene& s, const bvh& accel, const approx_options& options,
                                         const std::vector<int>& shaded = {});
+
+/// The map Lambertian surfaces' irradiance comes from: the scene's, or with traced lights what is
+/// left when its dominant light is cut out.
+const envmap& diffuse_map(const scene& s, const approx_precomputation& pre);
 
 /// The mip chains of the maps `pre` holds (the environment's, the irradiance map's and the glossy
 /// maps'), where the options filter their lookups; nothing for bilinear. Times them.

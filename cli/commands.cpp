@@ -301,6 +301,10 @@ void add_approx(CLI::App& app) {
         "Local reflection probes of mirror, glossy and glass meshes (rendered by the path tracer at "
         "each one's centre, it left out), looked up plain, box- or sphere-projected onto the scene's "
         "bounds");
+    ap->add_flag(
+        "--traced-lights", o.traced_lights,
+        "Lambertian surfaces: the map's dominant light cut out and the scene's punctual lights, each "
+        "with a ray-traced shadow; the rest of the map through --irradiance");
     ap->add_flag("--diffuse-probes", o.probes.diffuse,
                  "Lambertian meshes: 9-term SH irradiance from a probe at their centre (it left out)");
     ap->add_option("--probe-size", o.probes.face_size, "Texels across a probe's cube face")

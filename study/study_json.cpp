@@ -70,7 +70,8 @@ json settings_json(const variant_spec& v) {
               {"lookup", to_string(o.lookup.filter)},
               {"secondary", to_string(o.secondary)},
               {"probes", to_string(o.probes.projection)},
-              {"diffuse_probes", o.probes.diffuse}};
+              {"diffuse_probes", o.probes.diffuse},
+              {"traced_lights", o.traced_lights}};
     if (o.probes.projection != probe_projection::none || o.probes.diffuse)
         j["probe"] = {{"face_size", o.probes.face_size}, {"spp", o.probes.spp}};
     if (o.lookup.filter == lookup_filter::anisotropic) j["max_anisotropy"] = o.lookup.max_anisotropy;

@@ -129,7 +129,7 @@ variant_settings recommended_combination(const std::vector<variant_result>& vari
     IBLAB_CHECK(baseline != variants.end());
     variant_settings combined = baseline->spec.settings;
     for (const char* group :
-         {"irradiance", "ao", "fresnel", "eval", "eta", "glossy", "lookup", "secondary"}) {
+         {"irradiance", "ao", "lights", "fresnel", "eval", "eta", "glossy", "lookup", "secondary"}) {
         std::vector<variant_result> candidates{*baseline};
         for (const variant_result& v : variants)
             if (v.spec.group == group) candidates.push_back(v);

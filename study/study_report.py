@@ -24,6 +24,7 @@ METRICS = {  # budget metric: (the overall error field, what the page calls it, 
 }
 GROUP_COLOURS = {"baseline": "#555555", "irradiance": "#1f77b4", "ao": "#2ca02c", "fresnel": "#d62728",
                  "eval": "#9467bd", "eta": "#8c564b", "glossy": "#e377c2", "lookup": "#bcbd22", "secondary": "#7f3c8d",
+                 "lights": "#ffbb78",
                  "toon": "#ff7f0e"}
 OTHER_COLOUR = "#17becf"
 

@@ -118,10 +118,10 @@ approx_precomputation precompute(const scene& s, const bvh& accel, const approx_
                   ? pre.seconds_sh_projection
                   : 0;
     if (lecture && o.irradiance == irradiance_source::map) {
-        auto key = std::pair{v.map_width, v.map_height};
+        auto key = std::tuple{v.map_width, v.map_height, !pre.rest.texels.empty()};
         if (!store.irradiance_maps.count(key)) {
             auto start = stopwatch_clock::now();
-            envmap map = convolve_irradiance(s.env, v.map_width, v.map_height);
+            envmap map = convolve_irradiance(diffuse_map(s, pre), v.map_width, v.map_height);
             store.irradiance_maps[key] = {std::move(map), seconds_since(start)};
         }
         pre.irradiance_map = store.irradiance_maps[key].first;

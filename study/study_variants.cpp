@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "approx/dominant_light.h"
 #include "fit/fresnel_fit.h"
 #include "fit/glass_angles.h"
 #include "renderer/render.h"
@@ -85,6 +86,10 @@ variant_spec describe_variant(const scene& s, const std::vector<material_coverag
                 id.push_back("exact-e");
                 label.push_back("exact irradiance");
                 break;
+        }
+        if (o.traced_lights) {
+            id.push_back("traced-lights");
+            label.push_back("dominant light with traced shadows");
         }
         std::string bounce = o.ao_multibounce ? "-gtao" : "",
                     bounce_label = o.ao_multibounce ? ", GTAO multi-bounce" : "";
@@ -183,6 +188,8 @@ void apply_group(variant_settings& into, const variant_settings& from, const std
         into.approx.eval = from.approx.eval;
     } else if (group == "eta") {
         into.one_eta = from.one_eta;
+    } else if (group == "lights") {
+        into.approx.traced_lights = from.approx.traced_lights;
     } else if (group == "lookup") {
         into.approx.lookup = from.approx.lookup;
     } else if (group == "secondary") {
@@ -234,6 +241,14 @@ std::vector<variant_spec> study_variants(const scene& s, const std::vector<mater
             v.approx.ao_rays = 16;
         });
         add("ao", [](variant_settings& v) { v.approx.ao_multibounce = true; });
+        // the map's dominant light and the scene's punctual lights with ray-traced shadows (rung 4)
+        if (split_dominant_light(s.env).light.found || !s.lights.empty())
+            add("lights", [](variant_settings& v) { v.approx.traced_lights = true; });
+        else
+            skipped.push_back(fmt::format(
+                "traced lights: the map has no dominant light (its texels at a tenth of the brightest span "
+                "more than {} sr) and the scene no punctual light",
+                max_dominant_solid_angle));
     }
     if (k.glass) {
         add("fresnel", [](variant_settings& v) { v.approx.fresnel_power = 10; });

@@ -26,7 +26,8 @@ struct variant_settings {
 
 struct variant_spec {
     std::string id, label;
-    // irradiance | ao | fresnel | eval | eta | glossy | lookup | secondary | toon | baseline | recommended
+    // irradiance | ao | lights | fresnel | eval | eta | glossy | lookup | secondary | toon | baseline |
+    // recommended
     std::string group;
     variant_settings settings;
 };
@@ -84,8 +85,9 @@ struct variant_result {
 
 /// The precomputed pieces the variants of a scene share, made once, with the seconds they took.
 struct precompute_store {
-    std::map<int, std::pair<std::vector<std::vector<float>>, double>> vertex_ao;       // by ray count
-    std::map<std::pair<int, int>, std::pair<envmap, double>> irradiance_maps;          // by size
+    std::map<int, std::pair<std::vector<std::vector<float>>, double>> vertex_ao;  // by ray count
+    // by size, and whether of the map with its dominant light cut out (traced lights)
+    std::map<std::tuple<int, int, bool>, std::pair<envmap, double>> irradiance_maps;
     std::map<std::pair<int, int>, std::pair<std::map<float, envmap>, double>> glossy;  // by size, per alpha
     // by face size, spp, and which meshes have one (Lambertian, the others)
     std::map<std::tuple<int, int, bool, bool>, std::pair<std::map<int, local_probe>, double>> probes;

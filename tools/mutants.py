@@ -188,6 +188,12 @@ MUTANTS = [
     ("flat_meshes_probed", "approx/reflection_probe.cpp",
      "return smallest <= 1e-3f * largest;", "return false;",
      "a floor given a probe at its own centre", "reflection_probes.*"),
+    ("dominant_light_left_in_the_rest", "approx/dominant_light.cpp",
+     "        texel = texel - cut;\n", "",
+     "the dominant light cut out but left in the rest of the map too (counted twice)", "traced_lights.*"),
+    ("traced_light_unshadowed", "approx/approx_render.cpp",
+     "if (!frame.accel.occluded(shadow)) e += irradiance * cos_theta;", "e += irradiance * cos_theta;",
+     "the traced lights' shadow rays cast but not heeded", "traced_lights.*"),
 ]
 
 
