@@ -345,6 +345,8 @@ void add_approx(CLI::App& app) {
         for (const char* option : {"--probe-size", "--probe-spp"})
             warn_unused(ap, option, o.probes.projection == iblab::probe_projection::none && !o.probes.diffuse,
                         "no probe is asked for (--probes, --diffuse-probes)");
+        warn_unused(ap, "--diffuse-probes", o.irradiance != iblab::irradiance_source::sh9,
+                    "only --irradiance sh9 reads a probe's SH");
         warn_unused(ap, "--probes", o.secondary == iblab::secondary_rays::scene,
                     "--secondary scene traces the scene itself, and reads no probe");
         warn_unused(ap, "--eta", !toon && !etas.empty(), "--etas gives each channel's eta");
