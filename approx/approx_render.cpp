@@ -81,6 +81,12 @@ vec3 irradiance(const scene& s, const approx_options& o, const approx_precomputa
     return vec3(0);
 }
 
+// The options' Fresnel ratio at cos_i for eta = n1 / n2.
+float fresnel_ratio(const approx_options& o, float cos_i, float eta) {
+    return o.fresnel == fresnel_model::schlick ? fresnel_schlick(cos_i, eta, o.fresnel_power)
+                                               : fresnel_dielectric(cos_i, eta);
+}
+
 shading_vectors vectors_at(vec3 wo, vec3 n, vec3 etas, const approx_options& o) {
     shading_vectors v;
     vec3 i = -wo;  // the incident direction, as GLSL's reflect and refract take it
@@ -89,9 +95,7 @@ shading_vectors vectors_at(vec3 wo, vec3 n, vec3 etas, const approx_options& o) 
     for (int c = 0; c < 3; ++c) {
         v.refracted[size_t(c)] = glsl_refract(i, n, etas[c]);
         v.fresnel[c] = is_black(v.refracted[size_t(c)]) ? 1.0f  // all reflection
-                       : o.fresnel == fresnel_model::schlick
-                           ? fresnel_schlick(cos_i, etas[c], o.fresnel_power)
-                           : fresnel_dielectric(cos_i, etas[c]);
+                                                        : fresnel_ratio(o, cos_i, etas[c]);
     }
     return v;
 }
@@ -138,6 +142,12 @@ vec3 toon(const approx_options& o, const approx_precomputation& pre, const surfa
     return (sf.base_color * diffuse + vec3(specular)) * edge;
 }
 
+// The derivatives of n, the unit interpolated normal of sd or its opposite.
+direction_differential normal_differential(const surface_differential& sd, vec3 n) {
+    float side = dot(n, sd.ns) < 0 ? -1.0f : 1.0f;
+    return {sd.dndx * side, sd.dndy * side};
+}
+
 // The derivatives of the vectors `v` of the lecture's shaders across the film: of GLSL's reflect
 // and refract of the ray's direction about n (per pixel), or of their interpolation (per vertex).
 vector_differentials differentiate_vectors(const approx_frame& frame, const hit& h, const shading_vectors& v,
@@ -155,8 +165,7 @@ vector_differentials differentiate_vectors(const approx_frame& frame, const hit&
                 interpolated_differential(a.refracted[k], b.refracted[k], c.refracted[k], uv, sd);
         return out;
     }
-    float side = dot(n, sd.ns) < 0 ? -1.0f : 1.0f;  // n is the interpolated normal or its opposite
-    direction_differential dn{sd.dndx * side, sd.dndy * side};
+    direction_differential dn = normal_differential(sd, n);
     out.reflected = reflect_differential(i, n, di, dn);
     for (int c = 0; c < 3; ++c)
         if (!is_black(v.refracted[size_t(c)]))
@@ -216,22 +225,18 @@ vec3 through_glass(const shading& c, const env_lookup& env, const hit& entry, co
         direction_differential dn;
         if (filtered) {
             sd = hit_differential(frame.s, *h, r, rd);
-            float side = dot(n, sd.ns) < 0 ? -1.0f : 1.0f;
-            dn = {sd.dndx * side, sd.dndy * side};
+            dn = normal_differential(sd, n);
         }
         vec3 out = glsl_refract(t, n, eta_here);
         if (is_black(out)) {  // total internal reflection: on inside
             if (c.tally) c.tally->internal_reflections += 1;
-            vec3 reflected = t - n * (2 * dot(n, t));
             rd = {sd.dpdx, sd.dpdy,
                   filtered ? reflect_differential(t, n, rd.d, dn) : direction_differential{}};
-            t = reflected, p = at.p, ng = at.ng;
+            t = reflect(-t, n), p = at.p, ng = at.ng;
             continue;
         }
         float cos_i = -dot(n, t);
-        float f = o.fresnel == fresnel_model::schlick ? fresnel_schlick(cos_i, eta_here, o.fresnel_power)
-                                                      : fresnel_dielectric(cos_i, eta_here);
-        weight *= 1 - f;
+        weight *= 1 - fresnel_ratio(o, cos_i, eta_here);
         ray_differential exit{
             sd.dpdx, sd.dpdy,
             filtered ? refract_differential(t, n, eta_here, rd.d, dn) : direction_differential{}};
@@ -292,8 +297,10 @@ vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const
     const bool probed = probe != pre.probes.end() && m.type != material_type::lambertian &&
                         o.secondary != secondary_rays::scene;
     const bool diffuse_probe = probe != pre.probes.end() && m.type == material_type::lambertian;
-    const env_lookup env = probed ? env_lookup{probe->second.map, probe->second.mips,      o.lookup,
-                                               c.tally,           &probe->second.geometry, sf.p}
+    auto probe_lookup = [&](const envmap& map, const std::vector<envmap>& mips) {
+        return env_lookup{map, mips, o.lookup, c.tally, &probe->second.geometry, sf.p};
+    };
+    const env_lookup env = probed ? probe_lookup(probe->second.map, probe->second.mips)
                                   : env_lookup{s.env, pre.env_mips, o.lookup, c.tally};
     if (o.style == shading_style::toon) {
         if (dot(wo, sf.ns) < 0) sf.ns = -sf.ns;
@@ -319,8 +326,7 @@ vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const
             vec3 visibility(ao);
             if (o.ao_multibounce)
                 for (int ch = 0; ch < 3; ++ch) visibility[ch] = gtao_multibounce(ao, sf.base_color[ch]);
-            float side = dot(sf.ns, sd.ns) < 0 ? -1.0f : 1.0f;
-            direction_differential dn{sd.dndx * side, sd.dndy * side};
+            direction_differential dn = normal_differential(sd, sf.ns);
             const env_lookup map{pre.irradiance_map, pre.irradiance_mips, o.lookup, c.tally};
             const sh9& light = diffuse_probe ? probe->second.light : pre.light;
             const std::array<float, 3>& window = diffuse_probe ? probe->second.window : pre.window;
@@ -341,12 +347,7 @@ vec3 shade_hit(const shading& c, const ray& r, const ray_differential& rd, const
         case material_type::glossy: {
             auto [v, dv] = vectors();
             const env_lookup glossy =
-                probed ? env_lookup{probe->second.glossy,
-                                    probe->second.glossy_mips,
-                                    o.lookup,
-                                    c.tally,
-                                    &probe->second.geometry,
-                                    sf.p}
+                probed ? probe_lookup(probe->second.glossy, probe->second.glossy_mips)
                        : env_lookup{pre.glossy.at(m.alpha),
                                     filtered ? pre.glossy_mips.at(m.alpha) : pre.env_mips, o.lookup, c.tally};
             return sf.base_color *
@@ -455,7 +456,6 @@ approx_precomputation precompute_approx(const scene& s, const bvh& accel, const 
     if (sun != s.lights.end()) {
         pre.toon_light = -sun->direction;
     } else {
-        auto luminance = [](vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; };
         vec3 band1{luminance(pre.light.coefficients[1]), luminance(pre.light.coefficients[2]),
                    luminance(pre.light.coefficients[3])};
         if (length(band1) > 0) pre.toon_light = normalize(band1);
@@ -573,10 +573,6 @@ approx_frame begin_frame(const scene& s, const bvh& accel, const approx_options&
 
 namespace {
 
-vec3 shade(const approx_frame& frame, const ray& r, sampler& rng) {
-    return shade_sample(frame, r, frame.accel.intersect(r), rng);
-}
-
 // Sample i's camera ray: the ground truth's, through the film point of draw 0 of the pixel's
 // stream; or, with filtered lookups, through the centre of cell i of the k x k grid over the pixel
 // (draw 0 still taken, so that what follows reads the same draws).
@@ -626,16 +622,25 @@ void shade_block(const approx_frame& frame, int x0, int y0, image& beauty) {
 
 }  // namespace
 
-vec3 shade_pixel(const approx_frame& frame, int x, int y) {
+namespace {
+
+// A pixel's colour, its samples' rays traced one at a time; `counts`, where given, tallies them.
+vec3 pixel_colour(const approx_frame& frame, int x, int y, std::vector<lookup_counts>* counts) {
     const scene& s = frame.s;
     const approx_options& o = frame.options;
     vec3 sum;
     for (int i = 0; i < o.spp; ++i) {
         sampler pixel = pixel_sampler(o.seed, x, y, s.film.width, uint32_t(i));
         ray r = sample_ray(frame, pixel, x, y, i);
-        sum += shade(frame, r, pixel);
+        sum += shade_sample(frame, r, frame.accel.intersect(r), pixel, counts);
     }
     return sum / float(o.spp);
+}
+
+}  // namespace
+
+vec3 shade_pixel(const approx_frame& frame, int x, int y) {
+    return pixel_colour(frame, x, y, nullptr);
 }
 
 void render_frame(const approx_frame& frame, image& beauty) {
@@ -654,12 +659,7 @@ std::vector<lookup_counts> count_lookups(const approx_frame& frame) {
     tbb::parallel_for(tbb::blocked_range<int>(0, s.film.height), [&](const tbb::blocked_range<int>& rows) {
         std::vector<lookup_counts>& counts = per_thread.local();
         for (int y = rows.begin(); y != rows.end(); ++y)
-            for (int x = 0; x < s.film.width; ++x)
-                for (int i = 0; i < frame.options.spp; ++i) {
-                    sampler pixel = pixel_sampler(frame.options.seed, x, y, s.film.width, uint32_t(i));
-                    ray r = sample_ray(frame, pixel, x, y, i);
-                    shade_sample(frame, r, frame.accel.intersect(r), pixel, &counts);
-                }
+            for (int x = 0; x < s.film.width; ++x) pixel_colour(frame, x, y, &counts);
     });
     std::vector<lookup_counts> total(s.materials.size() + 1);
     per_thread.combine_each([&](const std::vector<lookup_counts>& counts) {

@@ -4,14 +4,6 @@
 
 namespace iblab {
 
-namespace {
-
-float luminance(vec3 c) {
-    return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z;
-}
-
-}  // namespace
-
 light_split split_dominant_light(const envmap& env) {
     light_split out{{}, env};
     float brightest = 0;

@@ -73,20 +73,6 @@ vec3 probe_direction(const probe_geometry& probe, vec3 p, vec3 dir) {
     return dir;
 }
 
-namespace {
-
-std::array<vec3, 2> mesh_bounds(const mesh& m) {
-    vec3 lo(INFINITY), hi(-INFINITY);
-    for (vec3 p : m.positions)
-        for (int a = 0; a < 3; ++a) {
-            lo[a] = std::min(lo[a], p[a]);
-            hi[a] = std::max(hi[a], p[a]);
-        }
-    return {lo, hi};
-}
-
-}  // namespace
-
 vec3 mesh_centre(const mesh& m) {
     auto [lo, hi] = mesh_bounds(m);
     return (lo + hi) * 0.5f;

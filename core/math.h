@@ -61,6 +61,11 @@ constexpr float dot(vec3 a, vec3 b) {
 constexpr vec3 cross(vec3 a, vec3 b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
+/// Rec. 709 luminance of a linear RGB colour.
+constexpr float luminance(vec3 c) {
+    return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z;
+}
+
 inline float length(vec3 a) {
     return std::sqrt(dot(a, a));
 }

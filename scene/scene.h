@@ -68,7 +68,8 @@ struct scene_request {
 
 scene load_scene(const scene_request& request);
 
-/// Axis-aligned bounds of every mesh.
+/// Axis-aligned bounds (min, max) of a mesh, and of every mesh.
+std::array<vec3, 2> mesh_bounds(const mesh& m);
 std::array<vec3, 2> scene_bounds(const scene& s);
 
 }  // namespace iblab

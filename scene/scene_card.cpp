@@ -87,11 +87,19 @@ camera card_camera(const std::string& path, const json& card, const gltf_content
 
 }  // namespace
 
+std::array<vec3, 2> mesh_bounds(const mesh& m) {
+    vec3 lo(INFINITY), hi(-INFINITY);
+    for (vec3 p : m.positions)
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    return {lo, hi};
+}
+
 std::array<vec3, 2> scene_bounds(const scene& s) {
     vec3 lo(INFINITY), hi(-INFINITY);
-    for (const mesh& m : s.meshes)
-        for (vec3 p : m.positions)
-            for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    for (const mesh& m : s.meshes) {
+        auto [mlo, mhi] = mesh_bounds(m);
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], mlo[k]), hi[k] = std::max(hi[k], mhi[k]);
+    }
     return {lo, hi};
 }
 

@@ -17,6 +17,7 @@
 #include "approx/approx_render.h"
 #include "renderer/bvh.h"
 #include "renderer/render.h"
+#include "scene/scene.h"
 #include "sweep/sweep.h"
 
 namespace iblab {
@@ -28,14 +29,6 @@ constexpr double rel_threshold = 0.02;
 // What is evaluated per vertex; each is drawn alone.
 enum class shaded_quantity { reflection, refraction, fresnel, ao };
 inline constexpr std::array shaded_quantity_names = {"reflection", "refraction", "Fresnel", "AO"};
-
-// The mesh's axis-aligned bounds.
-std::array<vec3, 2> mesh_bounds(const mesh& m) {
-    vec3 lo(INFINITY), hi(-INFINITY);
-    for (vec3 p : m.positions)
-        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-    return {lo, hi};
-}
 
 // Vertex clustering (Rossignac and Borrel 1993): the vertices snapped to a grid of `cells`
 // along the largest extent, each cell's vertices merged at their mean; triangles left with

@@ -165,7 +165,7 @@ MUTANTS = [
      "float fx = (float(i % frame.grid) + 0.5f) / k,", "float fx = float(i % frame.grid) / k,",
      "the supersampling grid's samples at their cells' corners", "lookup_footprint.*"),
     ("glass_exit_without_fresnel", "approx/approx_render.cpp",
-     "        weight *= 1 - f;\n", "",
+     "        weight *= 1 - fresnel_ratio(o, cos_i, eta_here);\n", "",
      "light leaving glass without the exit's Fresnel loss", "secondary_rays.*"),
     ("glass_exit_eta_not_inverted", "approx/approx_render.cpp",
      "float eta_here = leaving ? 1 / eta : eta;", "float eta_here = eta;",
