@@ -207,7 +207,9 @@ recommendation recommend(const std::vector<variant_result>& variants,
         if (v.spec.group == "lookup" && o.lookup.filter == lookup_filter::anisotropic &&
             o.lookup.lod_bias == 0)
             what = "anisotropic lookups move {} by {:.2g} here: bilinear lookups are enough";
-        if (v.spec.group == "irradiance" && o.irradiance == irradiance_source::sh9)
+        if (v.spec.group == "irradiance" && o.probes.diffuse)
+            what = "SH9 of local probes moves {} by {:.2g} here: the map's SH9 is enough";
+        else if (v.spec.group == "irradiance" && o.irradiance == irradiance_source::sh9)
             what = "the SH window " + to_string(o.window) + " moves {} by {:.2g} here: no window is needed";
         double moved = std::abs(budget_value(v.overall, budget.metric) - base);
         const char* label = metric_label(budget.metric);
